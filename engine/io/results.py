@@ -1,0 +1,224 @@
+"""HDF5 result files: writer (an observer of the time loop) and reader. See docs/results-format.md.
+
+Frames live in a transient VTKHDF ``UnstructuredGrid`` group (/VTKHDF), so ParaView and VTK open the
+file directly; droplab's own records sit beside it: the full spec, the code version, the solver-health
+time series (/health), the events table (/events) and, once a run ends, its status and summary.
+The writer switches the file to SWMR mode after creating every dataset, so another process can
+follow it while it is written; each frame is flushed as a whole.
+"""
+import json
+import time
+from pathlib import Path
+
+import h5py
+import numpy as np
+
+FORMAT_VERSION = 1
+HEALTH_FIELDS = {
+    "t": ("f8", "s", "simulated time at the end of the step"),
+    "dt": ("f8", "s", "time step"),
+    "pressure_iterations": ("i4", "1", "CG iterations of the pressure Poisson equation"),
+    "pressure_residual": ("f8", "1", "final relative residual of the pressure solve"),
+    "viscosity_iterations": ("i4", "1", "CG iterations of the implicit viscosity, summed over components"),
+    "max_speed": ("f8", "m/s", "largest fluid speed"),
+    "density_error_mean": ("f8", "1", "mean |n - n0|/n0 over fluid particles off the free surface"),
+    "density_error_max": ("f8", "1", "largest |n - n0|/n0 over fluid particles off the free surface"),
+    "surface_particles": ("i4", "1", "fluid particles flagged as free surface"),
+}
+EVENT_DTYPE = np.dtype([("time_s", "f8"), ("kind", "S24"), ("volume_m3", "f8"), ("position_m", "f8", (3,)),
+                        ("velocity_m_s", "f8", (3,)), ("equivalent_diameter_m", "f8")])
+POINT_FIELDS = {"velocity": ("f4", 3), "pressure": ("f4", None), "kind": ("i1", None), "phase": ("i1", None),
+                "id": ("i8", None)}
+STEP_FIELDS = ("Values", "PartOffsets", "NumberOfParts", "PointOffsets", "CellOffsets", "ConnectivityIdOffsets")
+
+
+def _appendable(group, name, dtype, width=None):
+    shape, maxshape = ((0, width), (None, width)) if width else ((0,), (None,))
+    return group.create_dataset(name, shape=shape, maxshape=maxshape, dtype=dtype, chunks=True)
+
+
+def _append(dataset, values):
+    values = np.asarray(values, dtype=dataset.dtype)
+    start = dataset.shape[0]
+    dataset.resize(start + len(values), axis=0)
+    dataset[start:] = values
+
+
+def _as_points(position):
+    """(N, d) positions as (N, 3) float32: VTK points are always three-dimensional."""
+    points = np.zeros((position.shape[0], 3), dtype=np.float32)
+    points[:, :position.shape[1]] = position
+    return points
+
+
+class ResultWriter:
+    """Writes one run to ``path``; use as an observer of :meth:`engine.simulate.Simulation.run`."""
+
+    def __init__(self, path, case, code_version, summarise=None):
+        self.path = Path(path)
+        self.case = case
+        self.code_version = code_version
+        self.summarise = summarise   # callable(sim, status, reason) -> dict stored as the summary
+        self.file = None
+        self._health = {name: [] for name in HEALTH_FIELDS}
+        self._last_frame_time = None
+
+    # observer interface
+    def on_start(self, sim):
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        f = self.file = h5py.File(self.path, "w", libver="latest")
+        f.attrs.update({"droplab_format": FORMAT_VERSION, "code_version": self.code_version, "status": "running",
+                        "status_reason": "", "case_kind": self.case.kind, "case_name": self.case.name,
+                        "dimension": sim.dimension, "l0_m": sim.l0, "created": time.strftime("%Y-%m-%dT%H:%M:%S%z")})
+        f.create_dataset("spec", data=self.case.model_dump_json(indent=1))
+        vtk = f.create_group("VTKHDF")
+        vtk.attrs["Version"] = np.array([2, 2], dtype=np.int64)
+        vtk.attrs.create("Type", np.bytes_("UnstructuredGrid"))
+        for name in ("NumberOfPoints", "NumberOfCells", "NumberOfConnectivityIds", "Offsets", "Connectivity"):
+            _appendable(vtk, name, "i8")
+        _appendable(vtk, "Types", "u1")
+        _appendable(vtk, "Points", "f4", 3)
+        data = vtk.create_group("PointData")
+        for name, (dtype, width) in POINT_FIELDS.items():
+            _appendable(data, name, dtype, width)
+        steps = vtk.create_group("Steps")
+        steps.attrs["NumberOfSteps"] = np.int64(0)
+        for name in STEP_FIELDS:
+            _appendable(steps, name, "f8" if name == "Values" else "i8")
+        offsets = steps.create_group("PointDataOffsets")
+        for name in POINT_FIELDS:
+            _appendable(offsets, name, "i8")
+        health = f.create_group("health")
+        for name, (dtype, unit, description) in HEALTH_FIELDS.items():
+            ds = _appendable(health, name, dtype)
+            ds.attrs.update({"unit": unit, "description": description})
+        f.create_dataset("events", shape=(0,), maxshape=(None,), dtype=EVENT_DTYPE, chunks=True)
+        f.swmr_mode = True
+
+    def on_step(self, sim, health):
+        for name in HEALTH_FIELDS:
+            self._health[name].append(getattr(health, name))
+
+    def on_frame(self, sim):
+        if self._last_frame_time is not None and sim.t <= self._last_frame_time:
+            return
+        self._last_frame_time = sim.t
+        p = sim.particles
+        vtk = self.file["VTKHDF"]
+        first_point = vtk["Points"].shape[0]
+        step = vtk["Steps/Values"].shape[0]
+        _append(vtk["Points"], _as_points(p.position))
+        data = vtk["PointData"]
+        _append(data["velocity"], _as_points(p.velocity))
+        _append(data["pressure"], p.pressure)
+        _append(data["kind"], p.kind)
+        _append(data["phase"], p.phase)
+        _append(data["id"], p.ids)
+        for name in ("NumberOfCells", "NumberOfConnectivityIds"):
+            _append(vtk[name], [0])
+        _append(vtk["Offsets"], [0])
+        _append(vtk["NumberOfPoints"], [p.count])
+        steps = vtk["Steps"]
+        for name, value in (("Values", sim.t), ("PartOffsets", step), ("NumberOfParts", 1),
+                            ("PointOffsets", first_point), ("CellOffsets", 0), ("ConnectivityIdOffsets", 0)):
+            _append(steps[name], [value])
+        for name in POINT_FIELDS:
+            _append(steps["PointDataOffsets"][name], [first_point])
+        self._flush_health()
+        self.file.flush()
+
+    def on_event(self, event):
+        _append(self.file["events"], np.array([event], dtype=EVENT_DTYPE))
+        self.file.flush()
+
+    def on_finish(self, sim, status, reason):
+        self._flush_health()
+        self.file.close()
+        summary = self.summarise(sim, status, reason) if self.summarise else {}
+        with h5py.File(self.path, "r+", libver="latest") as f:
+            f["VTKHDF/Steps"].attrs["NumberOfSteps"] = np.int64(f["VTKHDF/Steps/Values"].shape[0])
+            f.attrs["status"] = status
+            f.attrs["status_reason"] = reason
+            f.attrs["summary"] = json.dumps(summary)
+
+    def _flush_health(self):
+        if not self._health["t"]:
+            return
+        group = self.file["health"]
+        for name, values in self._health.items():
+            _append(group[name], values)
+            values.clear()
+
+
+class ResultFile:
+    """Read a result file, finished or still being written (SWMR): ``refresh()`` sees new frames."""
+
+    def __init__(self, path):
+        self.path = Path(path)
+        try:
+            self.file = h5py.File(self.path, "r", libver="latest", swmr=True)
+        except OSError:
+            self.file = h5py.File(self.path, "r")
+        if "droplab_format" not in self.file.attrs:
+            self.file.close()
+            raise ValueError(f"{self.path} is not a droplab result file")
+
+    def close(self):
+        self.file.close()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    def refresh(self):
+        """Make data appended by a writer in another process visible."""
+        for name in ("VTKHDF/Steps/Values", "VTKHDF/Steps/PointOffsets", "VTKHDF/NumberOfPoints", "VTKHDF/Points",
+                     *(f"VTKHDF/PointData/{n}" for n in POINT_FIELDS), *(f"health/{n}" for n in HEALTH_FIELDS),
+                     "events"):
+            self.file[name].refresh()
+
+    @property
+    def attrs(self):
+        return dict(self.file.attrs)
+
+    @property
+    def status(self):
+        return str(self.file.attrs["status"])
+
+    @property
+    def spec(self):
+        return json.loads(self.file["spec"][()])
+
+    @property
+    def summary(self):
+        return json.loads(self.file.attrs.get("summary", "{}"))
+
+    @property
+    def frame_count(self):
+        return self.file["VTKHDF/Steps/Values"].shape[0]
+
+    @property
+    def times(self):
+        return self.file["VTKHDF/Steps/Values"][:]
+
+    def frame(self, index):
+        """Arrays of one frame: time, position (N, d), velocity (N, d), pressure, kind, phase, id."""
+        vtk = self.file["VTKHDF"]
+        index = range(self.frame_count)[index]
+        start = int(vtk["Steps/PointOffsets"][index])
+        count = int(vtk["NumberOfPoints"][index])
+        d = int(self.file.attrs["dimension"])
+        sl = slice(start, start + count)
+        out = {"time": float(vtk["Steps/Values"][index]), "position": vtk["Points"][sl][:, :d]}
+        for name in POINT_FIELDS:
+            values = vtk["PointData"][name][sl]
+            out[name] = values[:, :d] if name == "velocity" else values
+        return out
+
+    def health(self):
+        return {name: self.file["health"][name][:] for name in HEALTH_FIELDS}
+
+    def events(self):
+        return self.file["events"][:]

@@ -1,0 +1,160 @@
+"""Cell-list neighbour search with a Verlet skin (PHYSICS 1).
+
+Pairs are found within ``cutoff = re_max + skin`` and stored as a compressed row list
+(``start``, ``index``). The list stays valid until some particle has moved more than half the skin
+since it was built, so it is rebuilt only as often as the motion needs. Periodic axes use the
+minimum-image convention; their length must hold at least three cells (the spec checks this).
+"""
+import numpy as np
+from numba import njit, prange
+
+
+@njit(cache=True, inline="always")
+def separation(pos, i, j, axis, period):
+    """Component ``axis`` of r_j - r_i, wrapped to the nearest image on a periodic axis."""
+    dx = pos[j, axis] - pos[i, axis]
+    length = period[axis]
+    if length > 0.0:
+        dx -= length * np.floor(dx / length + 0.5)
+    return dx
+
+
+@njit(cache=True, inline="always")
+def distance_squared(pos, i, j, period):
+    r2 = 0.0
+    for axis in range(pos.shape[1]):
+        dx = separation(pos, i, j, axis, period)
+        r2 += dx * dx
+    return r2
+
+
+@njit(cache=True)
+def _bin_particles(pos, lower, cell_size, cells_per_axis):
+    n, dim = pos.shape
+    cell_of = np.empty(n, dtype=np.int64)
+    for i in range(n):
+        c = 0
+        stride = 1
+        for axis in range(dim):
+            k = int(np.floor((pos[i, axis] - lower[axis]) / cell_size[axis]))
+            k = min(max(k, 0), cells_per_axis[axis] - 1)
+            c += k * stride
+            stride *= cells_per_axis[axis]
+        cell_of[i] = c
+    total = 1
+    for axis in range(dim):
+        total *= cells_per_axis[axis]
+    cell_start = np.zeros(total + 1, dtype=np.int64)
+    for i in range(n):
+        cell_start[cell_of[i] + 1] += 1
+    for c in range(total):
+        cell_start[c + 1] += cell_start[c]
+    fill = cell_start[:-1].copy()
+    cell_members = np.empty(n, dtype=np.int64)
+    for i in range(n):
+        cell_members[fill[cell_of[i]]] = i
+        fill[cell_of[i]] += 1
+    return cell_of, cell_start, cell_members
+
+
+@njit(cache=True, inline="always")
+def _neighbour_cell(cell, offset, cells_per_axis, periodic):
+    """Linear index of the cell at ``offset`` from ``cell``, or -1 outside a bounded axis."""
+    dim = offset.shape[0]
+    rest = cell
+    result = 0
+    stride = 1
+    for axis in range(dim):
+        m = cells_per_axis[axis]
+        k = rest % m + offset[axis]
+        rest //= m
+        if k < 0 or k >= m:
+            if not periodic[axis]:
+                return -1
+            k %= m
+        result += k * stride
+        stride *= m
+    return result
+
+
+@njit(cache=True, parallel=True)
+def _scan_pairs(pos, period, cutoff, cell_of, cell_start, cell_members, cells_per_axis, periodic,
+                offsets, start, index, count_only):
+    n = pos.shape[0]
+    cutoff2 = cutoff * cutoff
+    counts = np.zeros(n, dtype=np.int64)
+    for i in prange(n):
+        found = 0
+        write = 0 if count_only else start[i]
+        for o in range(offsets.shape[0]):
+            c = _neighbour_cell(cell_of[i], offsets[o], cells_per_axis, periodic)
+            if c < 0:
+                continue
+            for m in range(cell_start[c], cell_start[c + 1]):
+                j = cell_members[m]
+                if j == i:
+                    continue
+                if distance_squared(pos, i, j, period) < cutoff2:
+                    if not count_only:
+                        index[write + found] = j
+                    found += 1
+        counts[i] = found
+    return counts
+
+
+@njit(cache=True, parallel=True)
+def max_displacement(pos, reference, period):
+    n = pos.shape[0]
+    worst = np.zeros(n)
+    for i in prange(n):
+        r2 = 0.0
+        for axis in range(pos.shape[1]):
+            dx = pos[i, axis] - reference[i, axis]
+            length = period[axis]
+            if length > 0.0:
+                dx -= length * np.floor(dx / length + 0.5)
+            r2 += dx * dx
+        worst[i] = r2
+    return np.sqrt(worst.max()) if n > 0 else 0.0
+
+
+class NeighbourList:
+    """Verlet neighbour list over all particles; call :meth:`refresh` before each use."""
+
+    def __init__(self, dimension, lower, upper, period, cutoff_radius, skin):
+        self.dimension = dimension
+        self.period = np.asarray(period, dtype=np.float64)
+        self.periodic = self.period > 0
+        self.cutoff = cutoff_radius + skin
+        self.skin = skin
+        self.lower = np.asarray(lower, dtype=np.float64)
+        extent = np.asarray(upper, dtype=np.float64) - self.lower
+        self.cells_per_axis = np.maximum(1, np.floor(extent / self.cutoff)).astype(np.int64)
+        # a whole number of cells per axis, each at least one cutoff wide, so periodic images line up
+        self.cell_size = extent / self.cells_per_axis
+        self.offsets = np.array(np.meshgrid(*([[-1, 0, 1]] * dimension), indexing="ij")).reshape(dimension, -1).T
+        self.offsets = np.ascontiguousarray(self.offsets, dtype=np.int64)
+        self.start = np.zeros(1, dtype=np.int64)
+        self.index = np.zeros(0, dtype=np.int32)
+        self.reference = None
+        self.builds = 0
+
+    def refresh(self, pos):
+        """Rebuild the list if any particle moved more than half the skin since the last build."""
+        if (self.reference is not None and self.reference.shape == pos.shape
+                and 2.0 * max_displacement(pos, self.reference, self.period) < self.skin):
+            return False
+        self.build(pos)
+        return True
+
+    def build(self, pos):
+        cell_of, cell_start, members = _bin_particles(pos, self.lower, self.cell_size, self.cells_per_axis)
+        counts = _scan_pairs(pos, self.period, self.cutoff, cell_of, cell_start, members, self.cells_per_axis,
+                             self.periodic, self.offsets, self.start, self.index, True)
+        self.start = np.zeros(pos.shape[0] + 1, dtype=np.int64)
+        np.cumsum(counts, out=self.start[1:])
+        self.index = np.empty(self.start[-1], dtype=np.int32)
+        _scan_pairs(pos, self.period, self.cutoff, cell_of, cell_start, members, self.cells_per_axis,
+                    self.periodic, self.offsets, self.start, self.index, False)
+        self.reference = pos.copy()
+        self.builds += 1

@@ -1,0 +1,114 @@
+"""One probe per case kind: it watches the run and returns the case's metrics (names fixed by the CLI).
+
+- hydrostatic: ``pressure_error_rel``, the largest deviation of the layer-averaged, time-averaged pressure
+  from rho g (H - z) below 5 l0 of depth, over rho g H; ``max_speed_m_s`` and ``speed_ratio`` (over sqrt(g H)).
+- dam_break: ``front``, [[t_s, Z_m], ...] with Z the leading edge's distance from the wall behind the column,
+  and ``column_width_m``.
+- poiseuille: ``peak_speed_m_s``, the largest layer-averaged speed, and ``peak_speed_analytic_m_s``, the
+  transient plane-Poiseuille solution (PHYSICS 6) at the same height and time.
+"""
+import math
+
+import numpy as np
+
+from engine.simulate import Observer
+
+
+class HydrostaticProbe(Observer):
+    """Averages pressure by depth layer over the second half of the run."""
+
+    def __init__(self, case):
+        self.case = case
+        self.sums = None
+        self.counts = None
+        self.samples = 0
+        self.max_speed = 0.0
+
+    def on_step(self, sim, health):
+        self.max_speed = max(self.max_speed, health.max_speed)
+        if sim.t < 0.5 * self.case.numerics.end_time:
+            return
+        p = sim.particles
+        z = p.position[sim.is_fluid, -1]
+        layers = int(math.ceil(self.case.wall_height / sim.l0)) + 4
+        layer = np.clip((z / sim.l0).astype(np.int64), 0, layers - 1)
+        sums = np.bincount(layer, weights=p.pressure[sim.is_fluid], minlength=layers)
+        counts = np.bincount(layer, minlength=layers)
+        self.sums = sums if self.sums is None else self.sums + sums
+        self.counts = counts if self.counts is None else self.counts + counts
+        self.samples += 1
+
+    def metrics(self, sim):
+        case = self.case
+        rho_g = case.liquid.density * case.gravity
+        H = case.liquid_depth
+        out = {"max_speed_m_s": self.max_speed, "speed_ratio": self.max_speed / math.sqrt(case.gravity * H)}
+        if not self.samples:
+            return out
+        centres = (np.arange(len(self.sums)) + 0.5) * sim.l0
+        deep = (self.counts > 0) & (H - centres >= 5 * sim.l0)
+        mean = self.sums[deep] / self.counts[deep]
+        exact = rho_g * (H - centres[deep])
+        out["pressure_error_rel"] = float(np.abs(mean - exact).max() / (rho_g * H))
+        return out
+
+
+class FrontProbe(Observer):
+    """Leading edge of the surge: the largest x of a fluid particle plus half a spacing."""
+
+    def __init__(self, case):
+        self.case = case
+        self.front = []
+
+    def on_step(self, sim, health):
+        x = sim.particles.position[sim.is_fluid, 0]
+        self.front.append([sim.t, float(x.max()) + 0.5 * sim.l0])
+
+    def metrics(self, sim):
+        series = self.front
+        stride = max(1, len(series) // 400)
+        kept = series[::stride] + ([series[-1]] if series and (len(series) - 1) % stride else [])
+        return {"front": kept, "column_width_m": self.case.column_width}
+
+
+def poiseuille_speed(y, t, width, force, nu, terms=200):
+    """Transient plane Poiseuille u(y, t) from rest (Morris, Fox & Zhu 1997; PHYSICS 6)."""
+    steady = force / (2.0 * nu) * y * (width - y)
+    k = 2 * np.arange(terms) + 1
+    decay = 4.0 * force * width ** 2 / (nu * np.pi ** 3 * k ** 3) * np.sin(k * np.pi * y / width) \
+        * np.exp(-k ** 2 * np.pi ** 2 * nu * t / width ** 2)
+    return steady - decay.sum()
+
+
+class PoiseuilleProbe(Observer):
+    """Layer-averaged velocity profile at the end of the run against the analytic solution."""
+
+    def __init__(self, case):
+        self.case = case
+
+    def on_step(self, sim, health):
+        pass
+
+    def metrics(self, sim):
+        case = self.case
+        p = sim.particles
+        y = p.position[sim.is_fluid, -1]
+        u = p.velocity[sim.is_fluid, 0]
+        layers = int(round(case.channel_width / sim.l0))
+        layer = np.clip((y / sim.l0).astype(np.int64), 0, layers - 1)
+        counts = np.bincount(layer, minlength=layers)
+        mean_u = np.bincount(layer, weights=u, minlength=layers) / np.maximum(counts, 1)
+        mean_y = np.bincount(layer, weights=y, minlength=layers) / np.maximum(counts, 1)
+        peak = int(np.argmax(mean_u))
+        nu = case.liquid.viscosity / case.liquid.density
+        analytic = poiseuille_speed(mean_y[peak], sim.t, case.channel_width, case.body_force, nu)
+        return {"peak_speed_m_s": float(mean_u[peak]), "peak_speed_analytic_m_s": float(analytic),
+                "peak_height_m": float(mean_y[peak]),
+                "steady_centreline_speed_m_s": case.body_force * case.channel_width ** 2 / (8.0 * nu)}
+
+
+PROBES = {"hydrostatic": HydrostaticProbe, "dam_break": FrontProbe, "poiseuille": PoiseuilleProbe}
+
+
+def probe_for(case):
+    return PROBES[case.kind](case)

@@ -1,0 +1,46 @@
+"""Particle arrays shared by every term: positions, velocities, kinds, and wall geometry.
+
+Kinds are small integers inside the arrays only; the spec and the result file name them
+(``KIND_NAMES``). Wall particles take part in the pressure equation; dummy particles behind them
+only fill the kernel support of the number density (PHYSICS 1, "Walls").
+"""
+from dataclasses import dataclass, field
+
+import numpy as np
+
+FLUID, WALL, DUMMY = 0, 1, 2
+KIND_NAMES = {FLUID: "fluid", WALL: "wall", DUMMY: "dummy"}
+
+
+@dataclass
+class Particles:
+    position: np.ndarray            # (N, d) m
+    velocity: np.ndarray            # (N, d) m/s
+    kind: np.ndarray                # (N,) int8, FLUID / WALL / DUMMY
+    wall_normal: np.ndarray         # (N, d) unit normal into the fluid (walls and dummies), else 0
+    wall_depth: np.ndarray          # (N,) m, distance behind the wall surface (walls and dummies)
+    phase: np.ndarray = None        # (N,) int8 material index, 0 for the first liquid
+    ids: np.ndarray = None          # (N,) int64, stable through the run
+    pressure: np.ndarray = None     # (N,) Pa
+    extra: dict = field(default_factory=dict)
+
+    def __post_init__(self):
+        n = len(self.kind)
+        if self.phase is None:
+            self.phase = np.zeros(n, dtype=np.int8)
+        if self.ids is None:
+            self.ids = np.arange(n, dtype=np.int64)
+        if self.pressure is None:
+            self.pressure = np.zeros(n)
+
+    @property
+    def count(self):
+        return len(self.kind)
+
+    @property
+    def dimension(self):
+        return self.position.shape[1]
+
+    def copy(self):
+        return Particles(self.position.copy(), self.velocity.copy(), self.kind.copy(), self.wall_normal.copy(),
+                         self.wall_depth.copy(), self.phase.copy(), self.ids.copy(), self.pressure.copy())

@@ -1,0 +1,48 @@
+"""Run a validated case end to end: scene, time loop, probe, result file, summary."""
+import time
+from importlib.metadata import PackageNotFoundError, version
+
+from engine.io.results import ResultWriter
+from engine.observe import probe_for
+from engine.scene import build_scene
+from engine.simulate import Simulation, SimulationFailed
+
+
+def code_version() -> str:
+    try:
+        return version("droplab")
+    except PackageNotFoundError:
+        return "unknown"
+
+
+class RunOutcome:
+    """What a run produced: its status, the reason when it did not complete, and the summary."""
+
+    def __init__(self, status, reason, summary):
+        self.status, self.reason, self.summary = status, reason, summary
+
+
+def run_case(case, output_path, observers=(), stop_requested=lambda: False) -> RunOutcome:
+    """Simulate ``case`` into ``output_path``; never raises for a numerical failure, reports it."""
+    scene = build_scene(case)
+    sim = Simulation(case, scene)
+    probe = probe_for(case)
+    started = time.perf_counter()
+    result = {}
+
+    def summarise(sim, status, reason):
+        result["summary"] = {
+            "case": case.name, "kind": case.kind, "dim": sim.dimension, "particles": int(sim.particles.count),
+            "steps": int(sim.steps), "sim_time_s": float(sim.t), "wall_time_s": time.perf_counter() - started,
+            "status": status, "reason": reason, "metrics": probe.metrics(sim),
+            "timing_s": dict(sim.timers.total), "neighbour_builds": sim.neighbours.builds,
+        }
+        return result["summary"]
+
+    writer = ResultWriter(output_path, case, code_version(), summarise)
+    try:
+        status = sim.run([probe, writer, *observers], stop_requested)
+        reason = result["summary"]["reason"]
+    except SimulationFailed as failure:
+        status, reason = "failed", failure.reason
+    return RunOutcome(status, reason, result["summary"])

@@ -1,0 +1,336 @@
+"""The time loop: predictor -> pressure -> corrector, with an adaptive time step (PHYSICS 1).
+
+One step, in the order of the semi-implicit MPS algorithm:
+
+1. predictor: viscosity (implicit or explicit) and the body force give u*; r* = r + dt u*;
+2. collisions of close pairs, number density n* and free-surface flags at r*;
+3. pressure Poisson equation with the mixed source, solved warm-started;
+4. corrector: u = u* - (dt/rho) grad P, r = r* + dt (u - u*).
+
+Observers are told of the start, of every step (with its health), of every output frame and of
+the end. A step that produces non-finite values, loses particles from the domain or whose
+solver does not converge raises :class:`SimulationFailed`; the particles are then restored to the
+last good state so that an observer can store it.
+"""
+import math
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from engine.kernels.neighbours import NeighbourList
+from engine.kernels.operators import divergence, gradient
+from engine.kernels.sparse import solve_cg
+from engine.kernels.weight import lattice_reference
+from engine.particles import DUMMY, FLUID
+from engine.terms.collision import collide
+from engine.terms.free_surface import detect_free_surface
+from engine.terms.number_density import density_error, number_density
+from engine.terms.pressure import assemble_pressure_system, gather_guess, number_unknowns, scatter_pressure
+from engine.terms.viscosity import assemble_viscous_system, explicit_viscous_acceleration
+
+
+class SimulationFailed(Exception):
+    """The run became unphysical or a solver failed; ``reason`` says which and when."""
+
+    def __init__(self, reason):
+        self.reason = reason
+        super().__init__(reason)
+
+
+@dataclass
+class StepHealth:
+    """Solver health of one step (stored as the result file's time series)."""
+    t: float
+    dt: float
+    pressure_iterations: int
+    pressure_residual: float
+    viscosity_iterations: int
+    max_speed: float
+    density_error_mean: float
+    density_error_max: float
+    surface_particles: int
+    neighbour_rebuilt: bool
+
+
+class Timers:
+    """Wall time per part of the step, in seconds, summed over the run."""
+    PARTS = ("neighbours", "viscosity", "pressure", "other")
+
+    def __init__(self):
+        self.total = dict.fromkeys(self.PARTS, 0.0)
+        self._last = None
+
+    def start(self):
+        self._last = time.perf_counter()
+
+    def lap(self, part):
+        now = time.perf_counter()
+        self.total[part] += now - self._last
+        self._last = now
+
+
+class Simulation:
+    """State and algorithm of one run; build it from a validated case and its scene."""
+
+    def __init__(self, case, scene):
+        self.case = case
+        self.scene = scene
+        self.numerics = numerics = case.numerics
+        self.particles = scene.particles
+        self.dimension = d = numerics.dimension
+        self.l0 = numerics.l0
+        self.re_n = numerics.radius("number_density")
+        self.re_grad = numerics.radius("gradient")
+        self.re_lap = numerics.radius("laplacian")
+        self.n0 = lattice_reference(d, self.re_n / self.l0)[0]
+        self.n0_grad = lattice_reference(d, self.re_grad / self.l0)[0]
+        n0_lap, lam = lattice_reference(d, self.re_lap / self.l0)[:2]
+        self.laplacian_coefficient = 2.0 * d / (lam * self.l0 ** 2 * n0_lap)
+        kind = self.particles.kind
+        self.is_fluid = kind == FLUID
+        self.in_equation = kind != DUMMY
+        count = self.particles.count
+        self.density = np.full(count, scene.density)
+        self.viscosity = np.full(count, scene.viscosity)
+        self.nu_max = scene.viscosity / scene.density
+        self.body = scene.body_acceleration
+        self.neighbours = NeighbourList(d, scene.lower, scene.upper, scene.period,
+                                        max(self.re_n, self.re_grad, self.re_lap), numerics.neighbour_skin * self.l0)
+        self.n = np.zeros(count)
+        self.surface = np.zeros(count, dtype=bool)
+        self.t = 0.0
+        self.steps = 0
+        self.dt_previous = None
+        self.max_speed = 0.0
+        self.max_acceleration = float(np.linalg.norm(self.body))
+        self.timers = Timers()
+        self._good = None
+
+    # ---- time step -------------------------------------------------------------------------
+    def stable_dt(self):
+        """The next step from the time-step policy (PHYSICS 1.9)."""
+        policy = self.numerics.time_step
+        if policy.policy == "fixed":
+            return policy.dt
+        limits = [policy.max]
+        if self.max_speed > 0.0:
+            limits.append(policy.cfl * self.l0 / self.max_speed)
+        if self.max_acceleration > 0.0:
+            limits.append(policy.acceleration * math.sqrt(self.l0 / self.max_acceleration))
+        if self.numerics.viscosity.method == "explicit":
+            limits.append(policy.viscous * self.l0 ** 2 / self.nu_max)
+        dt = min(limits)
+        if self.dt_previous is None:
+            dt = min(dt, policy.initial) if policy.initial else dt
+        else:
+            dt = min(dt, policy.growth * self.dt_previous)
+        if dt < policy.min:
+            raise SimulationFailed(f"time step collapsed to {dt:.3g} s at t = {self.t:.6g} s, below "
+                                   f"numerics.time_step.min = {policy.min:g} s (max speed {self.max_speed:.3g} m/s)")
+        return dt
+
+    def dt_towards(self, target):
+        """A step that lands on ``target`` in whole steps without exceeding the stable step."""
+        dt = self.stable_dt()
+        remaining = target - self.t
+        if self.numerics.time_step.policy == "adaptive" and remaining > 0:
+            dt = remaining / math.ceil(remaining / dt * (1 - 1e-12))
+        return dt
+
+    # ---- one step --------------------------------------------------------------------------
+    def step(self, dt):
+        p = self.particles
+        nl = self.neighbours
+        numerics = self.numerics
+        self.timers.start()
+        velocity_before = p.velocity.copy()
+        rebuilt = nl.refresh(p.position)
+        self.timers.lap("neighbours")
+
+        viscosity_iterations = self._predict(dt)
+        fluid = self.is_fluid
+        p.position[fluid] += dt * p.velocity[fluid]
+        self._wrap()
+        self.timers.lap("other")
+
+        rebuilt |= nl.refresh(p.position)
+        self.timers.lap("neighbours")
+        collision = numerics.collision
+        if collision.method == "impulse":
+            collide(p.position, p.velocity, nl.period, nl.start, nl.index, p.kind, FLUID,
+                    collision.distance * self.l0, collision.restitution, dt)
+        self.n = number_density(p.position, nl.period, nl.start, nl.index, self.re_n)
+        fs = numerics.free_surface
+        self.surface = detect_free_surface(p.position, nl.period, nl.start, nl.index, self.n, self.in_equation,
+                                           self.n0, fs.beta, self.re_n,
+                                           fs.test == "number_density_and_distribution",
+                                           fs.distribution_threshold * self.l0)
+        self.timers.lap("other")
+
+        iterations, residual = self._solve_pressure(dt)
+        self.timers.lap("pressure")
+
+        accel = gradient(p.position, nl.period, nl.start, nl.index, p.pressure, fluid, self.in_equation,
+                         self.re_grad, self.n0_grad, numerics.gradient == "corrected")
+        correction = -dt * accel[fluid] / self.density[fluid, None]
+        p.velocity[fluid] += correction
+        p.position[fluid] += dt * correction
+        self._wrap()
+
+        speed = np.sqrt((p.velocity[fluid] ** 2).sum(axis=1))
+        self.max_speed = float(speed.max()) if speed.size else 0.0
+        change = np.sqrt(((p.velocity[fluid] - velocity_before[fluid]) ** 2).sum(axis=1))
+        self.max_acceleration = max(float(change.max()) / dt if change.size else 0.0, float(np.linalg.norm(self.body)))
+        error_mean, error_max = density_error(self.n, p.kind, self.surface, self.n0, FLUID)
+        self.t += dt
+        self.steps += 1
+        self.dt_previous = dt
+        health = StepHealth(self.t, dt, iterations, residual, viscosity_iterations, self.max_speed, error_mean,
+                            error_max, int(self.surface[fluid].sum()), bool(rebuilt))
+        self._check(health)
+        self.timers.lap("other")
+        return health
+
+    def _predict(self, dt):
+        """u* from viscosity and the body force on fluid particles; returns CG iterations."""
+        p, nl, visc = self.particles, self.neighbours, self.numerics.viscosity
+        gap = 0.1 * self.l0
+        if visc.method == "explicit":
+            accel = explicit_viscous_acceleration(p.position, p.velocity, nl.period, nl.start, nl.index, p.kind, FLUID,
+                                                  self.density, self.viscosity, p.wall_normal, p.wall_depth, gap,
+                                                  self.re_lap, self.laplacian_coefficient)
+            p.velocity[self.is_fluid] += dt * (accel[self.is_fluid] + self.body)
+            self.timers.lap("viscosity")
+            return 0
+        rows, indptr, indices, values, diag, rhs = assemble_viscous_system(
+            p.position, p.velocity, nl.period, nl.start, nl.index, p.kind, FLUID, self.density, self.viscosity,
+            p.wall_normal, p.wall_depth, gap, self.re_lap, self.laplacian_coefficient, self.body, dt)
+        total = 0
+        for axis in range(self.dimension):
+            x = p.velocity[rows, axis].copy()
+            iterations, residual = solve_cg(indptr, indices, values, diag, rhs[axis], x, visc.tolerance,
+                                            visc.max_iterations)
+            if iterations >= visc.max_iterations and residual > visc.tolerance:
+                raise SimulationFailed(f"implicit viscosity did not converge at t = {self.t:.6g} s: relative residual "
+                                       f"{residual:.3g} after {iterations} iterations "
+                                       f"(numerics.viscosity.tolerance = {visc.tolerance:g})")
+            p.velocity[rows, axis] = x
+            total += iterations
+        self.timers.lap("viscosity")
+        return total
+
+    def _solve_pressure(self, dt):
+        p, nl, solver = self.particles, self.neighbours, self.numerics.pressure
+        unknown, count = number_unknowns(self.in_equation, self.surface)
+        div = divergence(p.position, nl.period, nl.start, nl.index, p.velocity, unknown >= 0, self.in_equation,
+                         self.re_n, self.n0)
+        rows, indptr, indices, values, diag, rhs = assemble_pressure_system(
+            p.position, nl.period, nl.start, nl.index, unknown, count, self.in_equation, self.density, self.re_lap,
+            self.laplacian_coefficient, solver.compressibility / dt ** 2, div, self.n, self.n0, solver.relaxation, dt)
+        x = gather_guess(rows, p.pressure)
+        iterations, residual = solve_cg(indptr, indices, values, diag, rhs, x, solver.tolerance, solver.max_iterations)
+        if iterations >= solver.max_iterations and residual > solver.tolerance:
+            raise SimulationFailed(f"pressure solver did not converge at t = {self.t:.6g} s: relative residual "
+                                   f"{residual:.3g} after {iterations} iterations "
+                                   f"(numerics.pressure.tolerance = {solver.tolerance:g})")
+        scatter_pressure(rows, x, p.pressure, solver.negative == "clamp")
+        return iterations, residual
+
+    def _wrap(self):
+        """Bring positions on periodic axes back into [0, period)."""
+        period = self.scene.period
+        for axis in np.nonzero(period > 0)[0]:
+            column = self.particles.position[:, axis]
+            column -= period[axis] * np.floor(column / period[axis])
+
+    def _check(self, health):
+        p = self.particles
+        fluid = self.is_fluid
+        for name, values in (("position", p.position[fluid]), ("velocity", p.velocity[fluid]),
+                             ("pressure", p.pressure[fluid])):
+            if not np.isfinite(values).all():
+                self._fail(f"non-finite {name} at t = {self.t:.6g} s (step {self.steps})")
+        bounded = self.scene.period <= 0
+        pos = p.position[fluid][:, bounded]
+        outside = (pos < self.scene.lower[bounded]).any(axis=1) | (pos > self.scene.upper[bounded]).any(axis=1)
+        if outside.any():
+            self._fail(f"{int(outside.sum())} particles left the domain at t = {self.t:.6g} s (step {self.steps}); "
+                       f"max speed {health.max_speed:.3g} m/s")
+        if self.numerics.time_step.policy == "fixed" and health.max_speed * health.dt > self.l0:
+            self._fail(f"unstable at the fixed time step: a particle moved {health.max_speed * health.dt / self.l0:.3g} "
+                       f"l0 in one step at t = {self.t:.6g} s (max speed {health.max_speed:.3g} m/s, dt = "
+                       f"{health.dt:g} s)")
+
+    def _fail(self, reason):
+        raise SimulationFailed(reason)
+
+    def _remember_good_state(self):
+        p = self.particles
+        self._good = (p.position.copy(), p.velocity.copy(), p.pressure.copy(), self.t, self.steps)
+
+    def restore_last_good(self):
+        """Put back the particles and time of the start of the step that failed or was interrupted."""
+        p = self.particles
+        p.position[:], p.velocity[:], p.pressure[:], self.t, self.steps = self._good
+
+    # ---- the run ---------------------------------------------------------------------------
+    def run(self, observers=(), stop_requested=lambda: False):
+        """Advance to the end time, telling observers; returns 'completed' or 'interrupted'.
+
+        Raises SimulationFailed after telling observers ``on_finish(sim, 'failed', reason)``.
+        """
+        numerics = self.numerics
+        for obs in observers:
+            obs.on_start(self)
+        for obs in observers:
+            obs.on_frame(self)
+        next_output = numerics.output_interval
+        end = numerics.end_time
+        status, reason = "completed", ""
+        try:
+            while self.t < end * (1 - 1e-12):
+                if stop_requested():
+                    status, reason = "interrupted", "stopped on request"
+                    break
+                target = min(next_output, end)
+                self._remember_good_state()
+                health = self.step(self.dt_towards(target))
+                for obs in observers:
+                    obs.on_step(self, health)
+                if self.t >= target * (1 - 1e-9):
+                    for obs in observers:
+                        obs.on_frame(self)
+                    while next_output <= self.t * (1 + 1e-9):
+                        next_output += numerics.output_interval
+        except SimulationFailed as failure:
+            self.restore_last_good()
+            for obs in observers:
+                obs.on_frame(self)
+                obs.on_finish(self, "failed", failure.reason)
+            raise
+        except KeyboardInterrupt:
+            if self._good is not None:
+                self.restore_last_good()
+            status, reason = "interrupted", "interrupted by the user (Ctrl-C)"
+            for obs in observers:
+                obs.on_frame(self)
+        for obs in observers:
+            obs.on_finish(self, status, reason)
+        return status
+
+
+class Observer:
+    """Base observer: override what you need."""
+
+    def on_start(self, sim):
+        pass
+
+    def on_step(self, sim, health):
+        pass
+
+    def on_frame(self, sim):
+        pass
+
+    def on_finish(self, sim, status, reason):
+        pass

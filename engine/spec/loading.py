@@ -1,0 +1,173 @@
+"""Reading a case: file -> dict -> command-line overrides -> validated model, with clear errors.
+
+Every problem becomes one line naming the field path, the value given, its unit and the allowed
+range, collected in :class:`SpecError`; nothing is simulated or written before a spec is valid.
+"""
+import json
+import typing
+from pathlib import Path
+
+import annotated_types
+import yaml
+from pydantic import BaseModel, ValidationError
+
+from engine.spec.cases import CASE_KINDS, CaseSpec
+
+
+class SpecError(Exception):
+    """Invalid input; ``lines`` holds one human-readable line per problem."""
+
+    def __init__(self, lines):
+        self.lines = list(lines)
+        super().__init__("\n".join(self.lines))
+
+
+def read_case_file(path) -> dict:
+    """Parse a YAML or JSON case file into a dict."""
+    path = Path(path)
+    if path.suffix.lower() not in (".yaml", ".yml", ".json"):
+        raise SpecError([f"{path}: a case file must end in .yaml, .yml or .json"])
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise SpecError([f"{path}: no such file"]) from None
+    except (OSError, UnicodeDecodeError) as error:
+        raise SpecError([f"{path}: cannot be read ({error})"]) from None
+    try:
+        data = json.loads(text) if path.suffix.lower() == ".json" else yaml.safe_load(text)
+    except (json.JSONDecodeError, yaml.YAMLError) as error:
+        raise SpecError([f"{path}: not valid {'JSON' if path.suffix.lower() == '.json' else 'YAML'}: "
+                         f"{str(error).splitlines()[0]}"]) from None
+    if not isinstance(data, dict):
+        raise SpecError([f"{path}: the top level must be a mapping of fields"])
+    data.setdefault("name", path.stem)
+    return data
+
+
+def apply_overrides(data: dict, assignments) -> dict:
+    """Apply ``key.path=value`` strings; the value is read as YAML (numbers, booleans, lists)."""
+    problems = []
+    for assignment in assignments:
+        key, sep, raw = assignment.partition("=")
+        if not sep or not key.strip():
+            problems.append(f"--set {assignment}: expected key.path=value")
+            continue
+        parts = key.strip().split(".")
+        try:
+            value = yaml.safe_load(raw)
+        except yaml.YAMLError:
+            value = raw
+        node = data
+        for part in parts[:-1]:
+            child = node.get(part)
+            if child is None:
+                child = node[part] = {}
+            if not isinstance(child, dict):
+                problems.append(f"--set {assignment}: {part} is not a group of fields")
+                break
+            node = child
+        else:
+            node[parts[-1]] = value
+    if problems:
+        raise SpecError(problems)
+    return data
+
+
+def validate_case(data: dict):
+    """Validate a case dict into its case-kind model, or raise SpecError."""
+    if not isinstance(data, dict):
+        raise SpecError(["the case must be a mapping of fields"])
+    kind = data.get("kind")
+    if kind not in CASE_KINDS:
+        raise SpecError([f"kind: {kind!r} is not a case kind (allowed: {', '.join(CASE_KINDS)})"])
+    try:
+        return CaseSpec.model_validate(data).root
+    except ValidationError as error:
+        raise SpecError([_describe(error_item, CASE_KINDS[kind]) for error_item in error.errors()]) from None
+
+
+def load_case(path, overrides=()):
+    """Read, override and validate a case file."""
+    return validate_case(apply_overrides(read_case_file(path), overrides))
+
+
+def _describe(item, model) -> str:
+    names, field = _resolve(model, item["loc"])
+    where = ".".join(names) or "case"
+    message = item["msg"].removeprefix("Value error, ")
+    if item["type"] == "extra_forbidden":
+        parent, _ = _resolve(model, item["loc"][:-1])
+        allowed = _field_names(model, item["loc"][:-1])
+        return f"{where}: unknown field{' (allowed: ' + ', '.join(allowed) + ')' if allowed else ''}"
+    details = []
+    if item["type"] != "missing" and "input" in item and not isinstance(item["input"], (dict, list)):
+        details.append(f"got {item['input']!r}")
+    if field is not None:
+        unit = (field.json_schema_extra or {}).get("unit") if isinstance(field.json_schema_extra, dict) else None
+        if unit:
+            details.append(f"unit {unit}")
+        bounds = _bounds(field)
+        if bounds:
+            details.append(f"allowed {bounds}")
+    return f"{where}: {message}" + (f" ({'; '.join(details)})" if details else "")
+
+
+def _members(annotation):
+    """Model classes inside an annotation (Optional, Union, Annotated)."""
+    origin = typing.get_origin(annotation)
+    if origin is typing.Annotated:
+        return _members(typing.get_args(annotation)[0])
+    if origin in (typing.Union, getattr(__import__("types"), "UnionType", None)):
+        return [m for arg in typing.get_args(annotation) for m in _members(arg)]
+    return [annotation] if isinstance(annotation, type) and issubclass(annotation, BaseModel) else []
+
+
+def _resolve(model, loc):
+    """Field names along ``loc`` (discriminator tags dropped) and the FieldInfo of the last one."""
+    names, field, current = [], None, [model]
+    for part in loc:
+        found = None
+        for cls in current:
+            if isinstance(part, str) and part in cls.model_fields:
+                found = cls.model_fields[part]
+                break
+        if found is None:
+            # a discriminator tag such as 'adaptive' selects one member of a union: keep the members that match
+            tagged = [cls for cls in current if any(
+                typing.get_args(f.annotation) == (part,) for f in cls.model_fields.values())]
+            if tagged:
+                current = tagged
+                continue
+            names.append(str(part))
+            field = None
+            continue
+        names.append(part)
+        field = found
+        current = _members(found.annotation)
+    return names, field
+
+
+def _field_names(model, loc):
+    current = [model]
+    for part in loc:
+        nxt = []
+        for cls in current:
+            if part in cls.model_fields:
+                nxt += _members(cls.model_fields[part].annotation)
+        tagged = [cls for cls in current if any(typing.get_args(f.annotation) == (part,)
+                                                for f in cls.model_fields.values())]
+        current = nxt or tagged
+    return sorted({name for cls in current for name in cls.model_fields})
+
+
+def _bounds(field) -> str:
+    words = []
+    for constraint in field.metadata:
+        for attr, symbol in (("gt", ">"), ("ge", ">="), ("lt", "<"), ("le", "<=")):
+            if isinstance(constraint, getattr(annotated_types, attr.capitalize())):
+                words.append(f"{symbol} {getattr(constraint, attr):g}")
+    literal = [a for a in typing.get_args(field.annotation)] if typing.get_origin(field.annotation) is typing.Literal \
+        else []
+    if literal:
+        words.append("one of " + ", ".join(repr(v) for v in literal))
+    return " and ".join(words)

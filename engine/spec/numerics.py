@@ -1,0 +1,131 @@
+"""Numerical settings shared by every case kind (PHYSICS 1 and 1.9)."""
+from typing import Annotated, Literal, Optional, Union
+
+from pydantic import BaseModel, Field, field_validator, model_validator
+
+from engine.spec.fields import STRICT, quantity
+
+# Effective radii in units of l0 for (number density, gradient, Laplacian), PHYSICS 1.
+DEFAULT_RADII = {2: (3.1, 2.1, 3.1), 3: (2.1, 2.1, 3.1)}
+
+
+class AdaptiveTimeStep(BaseModel):
+    """dt = min(cfl l0/|u|max, acceleration sqrt(l0/|a|max), viscous l0^2/nu (explicit viscosity only), max),
+    growing by at most ``growth`` per step."""
+    model_config = STRICT
+    policy: Literal["adaptive"] = "adaptive"
+    cfl: float = quantity(0.2, unit="1", description="Courant safety factor on l0/|u|max", gt=0.0, le=1.0)
+    acceleration: float = quantity(0.25, unit="1", description="Safety factor on sqrt(l0/|a|max)", gt=0.0, le=1.0)
+    viscous: float = quantity(0.125, unit="1", description="Safety factor on l0^2/nu, used with explicit viscosity",
+                              gt=0.0, le=1.0)
+    growth: float = quantity(1.2, unit="1", description="Largest ratio of one step to the previous one",
+                             gt=1.0, le=10.0)
+    initial: Optional[float] = quantity(None, unit="s", description="First step; default: the limits at rest",
+                                        gt=0.0, le=10.0)
+    max: float = quantity(1.0e-2, unit="s", description="Largest step", gt=0.0, le=10.0)
+    min: float = quantity(1.0e-9, unit="s", description="A step below this stops the run as unstable",
+                          gt=0.0, le=1.0)
+
+
+class FixedTimeStep(BaseModel):
+    """A constant time step."""
+    model_config = STRICT
+    policy: Literal["fixed"] = "fixed"
+    dt: float = quantity(unit="s", description="Time step", gt=0.0, le=10.0)
+
+
+class PressureSolver(BaseModel):
+    """Pressure Poisson equation with the mixed source of Tanaka & Masunaga 2010 (PHYSICS 1.8a)."""
+    model_config = STRICT
+    method: Literal["jacobi_cg"] = Field("jacobi_cg", description="Linear solver (see docs/pressure-solver.md).")
+    tolerance: float = quantity(1.0e-8, unit="1", description="Relative residual ||r||/||b|| to reach",
+                                ge=1.0e-14, le=1.0e-2)
+    max_iterations: int = quantity(5000, unit="1", description="Iterations before the run stops as not converged",
+                                   ge=1, le=1_000_000)
+    relaxation: float = quantity(0.05, unit="1", description="gamma of the number-density term of the mixed source",
+                                 ge=0.0, le=1.0)
+    compressibility: float = quantity(1.0e-9, unit="1/Pa", description="Quasi-compressibility alpha on the diagonal",
+                                      ge=0.0, le=1.0e-3)
+    negative: Literal["clamp", "keep"] = Field("clamp", description="Set negative pressures to zero (clamp), "
+                                               "as single-phase free-surface MPS codes do, or keep them.")
+
+
+class Viscosity(BaseModel):
+    """How the viscous term is integrated (PHYSICS 1.9)."""
+    model_config = STRICT
+    method: Literal["implicit", "explicit"] = Field("implicit", description="Backward Euler with CG (implicit) or "
+                                                    "forward Euler (explicit).")
+    tolerance: float = quantity(1.0e-10, unit="1", description="Relative residual of the implicit solve",
+                                ge=1.0e-14, le=1.0e-2)
+    max_iterations: int = quantity(2000, unit="1", description="Iterations before the run stops as not converged",
+                                   ge=1, le=1_000_000)
+
+
+class FreeSurface(BaseModel):
+    """Free-surface detection (PHYSICS 1, "Free surface")."""
+    model_config = STRICT
+    test: Literal["number_density", "number_density_and_distribution"] = Field(
+        "number_density_and_distribution", description="n < beta n0 alone, or also a lopsided neighbour distribution.")
+    beta: float = quantity(0.97, unit="1", description="Surface if n < beta n0", gt=0.5, lt=1.0)
+    distribution_threshold: float = quantity(0.2, unit="l0", description="Surface if |sum w r_ij|/sum w exceeds this",
+                                             gt=0.0, le=2.0)
+
+
+class Collision(BaseModel):
+    """Anti-clustering impulse between close particles (PHYSICS 1, "Collision")."""
+    model_config = STRICT
+    method: Literal["impulse", "none"] = Field("impulse", description="Apply the collision impulse or not.")
+    distance: float = quantity(0.5, unit="l0", description="Pairs closer than this collide", gt=0.0, le=1.0)
+    restitution: float = quantity(0.2, unit="1", description="Coefficient of restitution", ge=0.0, le=1.0)
+
+
+class KernelRadii(BaseModel):
+    """Effective radii of the operators in units of l0; defaults depend on the dimension (PHYSICS 1)."""
+    model_config = STRICT
+    number_density: Optional[float] = quantity(None, unit="l0", description="Radius of n (2D 3.1, 3D 2.1)",
+                                               ge=1.5, le=4.5)
+    gradient: Optional[float] = quantity(None, unit="l0", description="Radius of the gradient (2.1)", ge=1.5, le=4.5)
+    laplacian: Optional[float] = quantity(None, unit="l0", description="Radius of the Laplacian (3.1)",
+                                          ge=1.5, le=4.5)
+
+
+class Numerics(BaseModel):
+    """Resolution, time stepping and solver settings."""
+    model_config = STRICT
+    dimension: Literal[2, 3] = Field(2, description="2 (planar) or 3.")
+    l0: float = quantity(unit="m", description="Particle spacing", gt=1.0e-7, le=0.05)
+    end_time: float = quantity(unit="s", description="Simulated time to reach", gt=0.0, le=1.0e5)
+    output_interval: float = quantity(unit="s", description="Simulated time between stored frames", gt=0.0, le=1.0e5)
+    time_step: Annotated[Union[AdaptiveTimeStep, FixedTimeStep], Field(discriminator="policy")] = Field(
+        default_factory=AdaptiveTimeStep, description="Time-step policy: adaptive or fixed.")
+    pressure: PressureSolver = Field(default_factory=PressureSolver, description="Pressure solver settings.")
+    viscosity: Viscosity = Field(default_factory=Viscosity, description="Viscous term settings.")
+    gradient: Literal["standard", "corrected"] = Field(
+        "corrected", description="Pressure gradient: standard MPS or with the corrective matrix (PHYSICS 1.8e).")
+    free_surface: FreeSurface = Field(default_factory=FreeSurface, description="Free-surface detection.")
+    collision: Collision = Field(default_factory=Collision, description="Collision settings.")
+    radii: KernelRadii = Field(default_factory=KernelRadii, description="Kernel radii in units of l0.")
+    neighbour_skin: float = quantity(0.4, unit="l0", description="Verlet skin: the neighbour list is rebuilt once a "
+                                     "particle has moved half of it", ge=0.0, le=2.0)
+    max_particles: int = quantity(2_000_000, unit="1", description="Ceiling on the particle count of a run",
+                                  ge=10, le=50_000_000)
+
+    @field_validator("time_step", mode="before")
+    @classmethod
+    def _adaptive_unless_named(cls, value):
+        if isinstance(value, dict) and "policy" not in value:
+            value = {**value, "policy": "fixed" if "dt" in value else "adaptive"}
+        return value
+
+    @model_validator(mode="after")
+    def _check(self):
+        if self.output_interval > self.end_time:
+            raise ValueError(f"output_interval = {self.output_interval:g} s is longer than end_time = "
+                             f"{self.end_time:g} s; nothing but the first frame would be stored")
+        return self
+
+    def radius(self, which: str) -> float:
+        """Kernel radius of an operator ('number_density', 'gradient', 'laplacian') in metres."""
+        chosen = getattr(self.radii, which)
+        default = dict(zip(("number_density", "gradient", "laplacian"), DEFAULT_RADII[self.dimension]))[which]
+        return (chosen if chosen is not None else default) * self.l0

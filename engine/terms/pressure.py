@@ -1,0 +1,93 @@
+"""Pressure: the Poisson equation of the projection and the pressure-gradient acceleration.
+
+PPE with the mixed source of Tanaka & Masunaga 2010 (PHYSICS 1.8a) and the variable-density
+Laplacian of PHYSICS 2, written as a symmetric positive-definite system for the unknown pressures:
+
+    a sum_j 2/(rho_i + rho_j) w_ij (P_i - P_j) + (alpha/dt^2) P_i
+        = -(1/dt) <div u*>_i + gamma (n_i - n0)/(dt^2 n0),          a = 2d/(lambda n0)
+
+Unknowns are fluid and wall particles off the free surface; free-surface particles hold P = 0
+(Dirichlet) and dummy particles are not in the equation. The small quasi-compressibility alpha
+(1/Pa) keeps a fully enclosed liquid solvable.
+"""
+import numpy as np
+from numba import njit, prange
+
+from engine.kernels.neighbours import distance_squared
+from engine.kernels.sparse import prefix_sum
+from engine.kernels.weight import weight
+
+
+@njit(cache=True)
+def number_unknowns(in_equation, surface):
+    """Index of each particle's unknown in the system, -1 for Dirichlet or excluded particles."""
+    unknown = np.full(in_equation.shape[0], -1, dtype=np.int64)
+    count = 0
+    for i in range(in_equation.shape[0]):
+        if in_equation[i] and not surface[i]:
+            unknown[i] = count
+            count += 1
+    return unknown, count
+
+
+@njit(cache=True, parallel=True)
+def assemble_pressure_system(pos, period, start, index, unknown, count, in_equation, density, re, laplacian_coefficient,
+                             compressibility_diag, divergence, n, n0, gamma, dt):
+    """CSR matrix (indptr, indices, values, diag) and right-hand side of the PPE."""
+    rows = np.empty(count, dtype=np.int64)
+    for i in range(unknown.shape[0]):
+        if unknown[i] >= 0:
+            rows[unknown[i]] = i
+    counts = np.zeros(count, dtype=np.int64)
+    re2 = re * re
+    for row in prange(count):
+        i = rows[row]
+        c = 0
+        for m in range(start[i], start[i + 1]):
+            j = index[m]
+            if unknown[j] >= 0 and distance_squared(pos, i, j, period) < re2:
+                c += 1
+        counts[row] = c
+    indptr = prefix_sum(counts)
+    indices = np.empty(indptr[-1], dtype=np.int64)
+    values = np.empty(indptr[-1])
+    diag = np.empty(count)
+    rhs = np.empty(count)
+    for row in prange(count):
+        i = rows[row]
+        d = compressibility_diag
+        k = indptr[row]
+        for m in range(start[i], start[i + 1]):
+            j = index[m]
+            if not in_equation[j]:
+                continue
+            w = weight(np.sqrt(distance_squared(pos, i, j, period)), re)
+            if w == 0.0:
+                continue
+            c = laplacian_coefficient * w * 2.0 / (density[i] + density[j])
+            d += c
+            if unknown[j] >= 0:
+                indices[k] = unknown[j]
+                values[k] = -c
+                k += 1
+        diag[row] = d
+        rhs[row] = -divergence[i] / dt + gamma * (n[i] - n0) / (dt * dt * n0)
+    return rows, indptr, indices, values, diag, rhs
+
+
+@njit(cache=True, parallel=True)
+def scatter_pressure(rows, solution, pressure, clamp_negative):
+    """Write the solution back to particles; every particle not in ``rows`` gets P = 0."""
+    pressure[:] = 0.0
+    for row in prange(rows.shape[0]):
+        p = solution[row]
+        pressure[rows[row]] = max(p, 0.0) if clamp_negative else p
+
+
+@njit(cache=True)
+def gather_guess(rows, pressure):
+    """Warm start: the previous step's pressure of each unknown."""
+    guess = np.empty(rows.shape[0])
+    for row in range(rows.shape[0]):
+        guess[row] = pressure[rows[row]]
+    return guess

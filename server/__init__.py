@@ -1,0 +1,1 @@
+"""The droplab service and its command line."""

@@ -1,0 +1,175 @@
+"""The ``droplab`` command line: run a case, report a result file, print the spec's JSON Schema.
+
+Exit codes: 0 completed, 1 the simulation failed (reason printed, last good frame kept), 2 bad input,
+130 interrupted (Ctrl-C; the file is valid and holds the last completed step).
+"""
+import argparse
+import json
+import math
+import sys
+import time
+from pathlib import Path
+
+from engine.spec import CaseSpec, SpecError, load_case
+from engine.simulate import Observer
+
+EXIT_FAILED, EXIT_BAD_INPUT, EXIT_INTERRUPTED = 1, 2, 130
+
+
+class ProgressBar(Observer):
+    """Simulated time, steps/s and ETA on stderr: redrawn in place on a terminal, a line per 10% otherwise."""
+
+    def __init__(self, stream=sys.stderr, width=28):
+        self.stream = stream
+        self.width = width
+        self.interactive = stream.isatty()
+        self.last_draw = 0.0
+        self.last_decile = -1
+
+    def on_start(self, sim):
+        self.started = time.perf_counter()
+        self.end = sim.numerics.end_time
+
+    def on_step(self, sim, health):
+        now = time.perf_counter()
+        fraction = min(1.0, sim.t / self.end)
+        decile = int(fraction * 10)
+        if self.interactive and now - self.last_draw < 0.2:
+            return
+        if not self.interactive and decile == self.last_decile:
+            return
+        self.last_draw, self.last_decile = now, decile
+        elapsed = now - self.started
+        rate = sim.steps / elapsed if elapsed > 0 else 0.0
+        eta = elapsed * (1 - fraction) / fraction if fraction > 0 else math.inf
+        filled = int(fraction * self.width)
+        line = (f"[{'#' * filled}{'.' * (self.width - filled)}] t = {sim.t:.4g}/{self.end:g} s  "
+                f"{sim.steps} steps  {rate:.1f} steps/s  dt = {health.dt:.2e} s  ETA {_duration(eta)}")
+        self.stream.write(("\r" + line + "\033[K") if self.interactive else line + "\n")
+        self.stream.flush()
+
+    def on_finish(self, sim, status, reason):
+        if self.interactive:
+            self.stream.write("\n")
+            self.stream.flush()
+
+
+def _duration(seconds):
+    if not math.isfinite(seconds):
+        return "--"
+    seconds = int(seconds)
+    return f"{seconds // 3600}:{seconds // 60 % 60:02d}:{seconds % 60:02d}"
+
+
+def _default_output(case):
+    stamp = time.strftime("%Y%m%d-%H%M%S")
+    return Path("results") / f"{case.name or case.kind}-{stamp}.h5"
+
+
+def _print_summary(summary, as_json, stream=sys.stdout):
+    if as_json:
+        stream.write(json.dumps(summary) + "\n")
+        return
+    stream.write(f"case {summary['case']} ({summary['kind']}, {summary['dim']}D): {summary['status']}"
+                 f"{' - ' + summary['reason'] if summary.get('reason') else ''}\n")
+    stream.write(f"  {summary['particles']} particles, {summary['steps']} steps, {summary['sim_time_s']:.4g} s "
+                 f"simulated in {summary['wall_time_s']:.1f} s of wall time\n")
+    for name, value in summary.get("metrics", {}).items():
+        if isinstance(value, list):
+            value = f"[{len(value)} values]"
+        stream.write(f"  {name}: {value}\n")
+
+
+def command_run(args):
+    try:
+        case = load_case(args.case, args.set or [])
+    except SpecError as error:
+        for line in error.lines:
+            print(f"droplab: {line}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    output = Path(args.output) if args.output else _default_output(case)
+    if output.exists() and not args.overwrite:
+        print(f"droplab: {output} exists; pass --overwrite to replace it", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    if output.suffix.lower() not in (".h5", ".hdf5"):
+        print(f"droplab: -o {output}: the result file must end in .h5 or .hdf5", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    from engine.runner import run_case   # numba compiles on first use: keep `droplab schema` instant
+
+    print(f"droplab: running {case.name} ({case.kind}, {case.numerics.dimension}D, l0 = {case.numerics.l0:g} m) "
+          f"-> {output}", file=sys.stderr)
+    try:
+        outcome = run_case(case, output, [ProgressBar()])
+    except OSError as error:
+        print(f"droplab: cannot write {output}: {error}", file=sys.stderr)
+        return EXIT_FAILED
+    if outcome.status == "failed":
+        print(f"droplab: the simulation failed: {outcome.reason}; the last good frame is in {output}",
+              file=sys.stderr)
+    elif outcome.status == "interrupted":
+        print(f"droplab: {outcome.reason}; {output} holds the run up to t = {outcome.summary['sim_time_s']:.4g} s",
+              file=sys.stderr)
+    _print_summary(outcome.summary, args.json)
+    return {"completed": 0, "failed": EXIT_FAILED, "interrupted": EXIT_INTERRUPTED}[outcome.status]
+
+
+def command_report(args):
+    from engine.io.results import ResultFile
+    try:
+        with ResultFile(args.result) as result:
+            summary = result.summary
+            if not summary:
+                health = result.health()
+                summary = {"case": result.attrs.get("case_name"), "kind": result.attrs.get("case_kind"),
+                           "dim": int(result.attrs["dimension"]), "particles": None, "steps": len(health["t"]),
+                           "sim_time_s": float(health["t"][-1]) if len(health["t"]) else 0.0, "wall_time_s": None,
+                           "status": result.status, "reason": "the writer did not finish this file", "metrics": {}}
+    except (OSError, ValueError, KeyError) as error:
+        print(f"droplab: cannot read {args.result}: {error}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    if args.json:
+        _print_summary(summary, True)
+    else:
+        summary = dict(summary)
+        summary.setdefault("wall_time_s", 0.0)
+        _print_summary({**summary, "wall_time_s": summary["wall_time_s"] or 0.0,
+                        "particles": summary["particles"] or 0}, False)
+    return 0
+
+
+def command_schema(args):
+    print(json.dumps(CaseSpec.model_json_schema(), indent=1))
+    return 0
+
+
+def parser():
+    top = argparse.ArgumentParser(prog="droplab", description="MPS simulation of liquids pushed out of catheters.")
+    commands = top.add_subparsers(dest="command", required=True)
+    run = commands.add_parser("run", help="run a case file")
+    run.add_argument("case", help="case file (.yaml, .yml or .json)")
+    run.add_argument("-o", "--output", help="result file (.h5); default results/<case>-<time>.h5")
+    run.add_argument("--set", action="append", metavar="KEY=VALUE",
+                     help="override a field, e.g. --set numerics.l0=2e-4 (repeatable)")
+    run.add_argument("--json", action="store_true", help="print the summary as one JSON line last on stdout")
+    run.add_argument("--overwrite", action="store_true", help="replace an existing result file")
+    run.set_defaults(handler=command_run)
+    report = commands.add_parser("report", help="print the summary stored in a result file")
+    report.add_argument("result")
+    report.add_argument("--json", action="store_true")
+    report.set_defaults(handler=command_report)
+    schema = commands.add_parser("schema", help="print the JSON Schema of case files")
+    schema.set_defaults(handler=command_schema)
+    return top
+
+
+def main(argv=None):
+    args = parser().parse_args(argv)
+    try:
+        return args.handler(args)
+    except KeyboardInterrupt:
+        print("droplab: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+
+
+if __name__ == "__main__":
+    sys.exit(main())
