@@ -83,10 +83,13 @@ class Simulation:
         self.re_n = numerics.radius("number_density")
         self.re_grad = numerics.radius("gradient")
         self.re_lap = numerics.radius("laplacian")
+        self.re_visc = numerics.radius("viscosity")
         self.n0 = lattice_reference(d, self.re_n / self.l0)[0]
         self.n0_grad = lattice_reference(d, self.re_grad / self.l0)[0]
         n0_lap, lam = lattice_reference(d, self.re_lap / self.l0)[:2]
         self.laplacian_coefficient = 2.0 * d / (lam * self.l0 ** 2 * n0_lap)
+        n0_visc, lam_visc = lattice_reference(d, self.re_visc / self.l0)[:2]
+        self.viscous_coefficient = 2.0 * d / (lam_visc * self.l0 ** 2 * n0_visc)
         kind = self.particles.kind
         self.is_fluid = kind == FLUID
         self.in_equation = kind != DUMMY
@@ -96,7 +99,7 @@ class Simulation:
         self.nu_max = scene.viscosity / scene.density
         self.body = scene.body_acceleration
         self.neighbours = NeighbourList(d, scene.lower, scene.upper, scene.period,
-                                        max(self.re_n, self.re_grad, self.re_lap), numerics.neighbour_skin * self.l0)
+                                        numerics.largest_radius(), numerics.neighbour_skin * self.l0)
         self.n = np.zeros(count)
         self.surface = np.zeros(count, dtype=bool)
         self.t = 0.0
@@ -199,13 +202,13 @@ class Simulation:
         if visc.method == "explicit":
             accel = explicit_viscous_acceleration(p.position, p.velocity, nl.period, nl.start, nl.index, p.kind, FLUID,
                                                   self.density, self.viscosity, p.wall_normal, p.wall_depth, gap,
-                                                  self.re_lap, self.laplacian_coefficient)
+                                                  self.re_visc, self.viscous_coefficient)
             p.velocity[self.is_fluid] += dt * (accel[self.is_fluid] + self.body)
             self.timers.lap("viscosity")
             return 0
         rows, indptr, indices, values, diag, rhs = assemble_viscous_system(
             p.position, p.velocity, nl.period, nl.start, nl.index, p.kind, FLUID, self.density, self.viscosity,
-            p.wall_normal, p.wall_depth, gap, self.re_lap, self.laplacian_coefficient, self.body, dt)
+            p.wall_normal, p.wall_depth, gap, self.re_visc, self.viscous_coefficient, self.body, dt)
         total = 0
         for axis in range(self.dimension):
             x = p.velocity[rows, axis].copy()

@@ -82,7 +82,7 @@ class ResultWriter:
         for name, (dtype, width) in POINT_FIELDS.items():
             _appendable(data, name, dtype, width)
         steps = vtk.create_group("Steps")
-        steps.attrs["NumberOfSteps"] = np.int64(0)
+        steps.attrs["NSteps"] = np.int64(0)
         for name in STEP_FIELDS:
             _appendable(steps, name, "f8" if name == "Values" else "i8")
         offsets = steps.create_group("PointDataOffsets")
@@ -136,7 +136,7 @@ class ResultWriter:
         self.file.close()
         summary = self.summarise(sim, status, reason) if self.summarise else {}
         with h5py.File(self.path, "r+", libver="latest") as f:
-            f["VTKHDF/Steps"].attrs["NumberOfSteps"] = np.int64(f["VTKHDF/Steps/Values"].shape[0])
+            f["VTKHDF/Steps"].attrs["NSteps"] = np.int64(f["VTKHDF/Steps/Values"].shape[0])
             f.attrs["status"] = status
             f.attrs["status_reason"] = reason
             f.attrs["summary"] = json.dumps(summary)

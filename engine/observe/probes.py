@@ -4,8 +4,9 @@
   from rho g (H - z) below 5 l0 of depth, over rho g H; ``max_speed_m_s`` and ``speed_ratio`` (over sqrt(g H)).
 - dam_break: ``front``, [[t_s, Z_m], ...] with Z the leading edge's distance from the wall behind the column,
   and ``column_width_m``.
-- poiseuille: ``peak_speed_m_s``, the largest layer-averaged speed, and ``peak_speed_analytic_m_s``, the
-  transient plane-Poiseuille solution (PHYSICS 6) at the same height and time.
+- poiseuille: ``peak_speed_m_s``, the vertex of the parabola through the three layer-averaged speeds around
+  the maximum (the layers sit l0/2 off the centreline), and ``peak_speed_analytic_m_s``, the transient
+  plane-Poiseuille solution (PHYSICS 6) at the vertex height and the final time.
 """
 import math
 
@@ -99,11 +100,14 @@ class PoiseuilleProbe(Observer):
         counts = np.bincount(layer, minlength=layers)
         mean_u = np.bincount(layer, weights=u, minlength=layers) / np.maximum(counts, 1)
         mean_y = np.bincount(layer, weights=y, minlength=layers) / np.maximum(counts, 1)
-        peak = int(np.argmax(mean_u))
+        peak = int(np.clip(np.argmax(mean_u), 1, layers - 2))
+        # vertex of the parabola through the three layers around the maximum: the peak of the profile
+        (a, b, c) = np.polyfit(mean_y[peak - 1:peak + 2], mean_u[peak - 1:peak + 2], 2)
+        height = -b / (2 * a)
         nu = case.liquid.viscosity / case.liquid.density
-        analytic = poiseuille_speed(mean_y[peak], sim.t, case.channel_width, case.body_force, nu)
-        return {"peak_speed_m_s": float(mean_u[peak]), "peak_speed_analytic_m_s": float(analytic),
-                "peak_height_m": float(mean_y[peak]),
+        analytic = poiseuille_speed(height, sim.t, case.channel_width, case.body_force, nu)
+        return {"peak_speed_m_s": float(c - b * b / (4 * a)), "peak_speed_analytic_m_s": float(analytic),
+                "peak_height_m": float(height),
                 "steady_centreline_speed_m_s": case.body_force * case.channel_width ** 2 / (8.0 * nu)}
 
 

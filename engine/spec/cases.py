@@ -16,7 +16,7 @@ from engine.spec.numerics import Numerics
 
 def wall_layers(numerics: Numerics) -> int:
     """Wall plus dummy layers needed so a fluid particle at the wall has full kernel support."""
-    largest = max(numerics.radius(k) for k in ("number_density", "gradient", "laplacian")) / numerics.l0
+    largest = numerics.largest_radius() / numerics.l0
     return max(1, math.ceil(largest - 1.0))
 
 
@@ -39,7 +39,7 @@ class CaseBase(BaseModel):
     @model_validator(mode="after")
     def _check_resolution(self):
         l0 = self.numerics.l0
-        needed = 2.0 * max(self.numerics.radius(k) for k in ("number_density", "gradient", "laplacian")) / l0
+        needed = 2.0 * self.numerics.largest_radius() / l0
         problems = []
         for field, length in self.fluid_extents().items():
             if length / l0 < needed:
@@ -134,8 +134,7 @@ class PoiseuilleCase(CaseBase):
     @model_validator(mode="after")
     def _periodic_length_holds_three_cells(self):
         numerics = self.numerics
-        cell = max(numerics.radius(k) for k in ("number_density", "gradient", "laplacian")) \
-            + numerics.neighbour_skin * numerics.l0
+        cell = numerics.largest_radius() + numerics.neighbour_skin * numerics.l0
         if self.channel_length < 3.0 * cell:
             raise ValueError(f"channel_length = {self.channel_length:g} m must be at least three neighbour cells "
                              f"(3 x {cell:.3g} m = {3 * cell:.3g} m) for the periodic images to be found")

@@ -93,10 +93,11 @@ def load_case(path, overrides=()):
 
 def _describe(item, model) -> str:
     names, field = _resolve(model, item["loc"])
-    where = ".".join(names) or "case"
+    where = ".".join(names)
     message = item["msg"].removeprefix("Value error, ")
+    if not where:      # a check across fields: its message names the fields itself
+        return message
     if item["type"] == "extra_forbidden":
-        parent, _ = _resolve(model, item["loc"][:-1])
         allowed = _field_names(model, item["loc"][:-1])
         return f"{where}: unknown field{' (allowed: ' + ', '.join(allowed) + ')' if allowed else ''}"
     details = []

@@ -5,8 +5,11 @@ from pydantic import BaseModel, Field, field_validator, model_validator
 
 from engine.spec.fields import STRICT, quantity
 
-# Effective radii in units of l0 for (number density, gradient, Laplacian), PHYSICS 1.
-DEFAULT_RADII = {2: (3.1, 2.1, 3.1), 3: (2.1, 2.1, 3.1)}
+# Effective radii in units of l0 for (number density, gradient, Laplacian of the PPE, viscous Laplacian).
+# PHYSICS 1 for the first three; the viscous term uses the compact 2.1 l0 stencil, which halves the
+# near-wall error of the plane Poiseuille peak speed (1.2 % against 2.2 % at 3.1 l0, docs/validation.md).
+RADII = ("number_density", "gradient", "laplacian", "viscosity")
+DEFAULT_RADII = {2: (3.1, 2.1, 3.1, 2.1), 3: (2.1, 2.1, 3.1, 2.1)}
 
 
 class AdaptiveTimeStep(BaseModel):
@@ -85,7 +88,9 @@ class KernelRadii(BaseModel):
     number_density: Optional[float] = quantity(None, unit="l0", description="Radius of n (2D 3.1, 3D 2.1)",
                                                ge=1.5, le=4.5)
     gradient: Optional[float] = quantity(None, unit="l0", description="Radius of the gradient (2.1)", ge=1.5, le=4.5)
-    laplacian: Optional[float] = quantity(None, unit="l0", description="Radius of the Laplacian (3.1)",
+    laplacian: Optional[float] = quantity(None, unit="l0", description="Radius of the PPE Laplacian (3.1)",
+                                          ge=1.5, le=4.5)
+    viscosity: Optional[float] = quantity(None, unit="l0", description="Radius of the viscous Laplacian (2.1)",
                                           ge=1.5, le=4.5)
 
 
@@ -125,7 +130,11 @@ class Numerics(BaseModel):
         return self
 
     def radius(self, which: str) -> float:
-        """Kernel radius of an operator ('number_density', 'gradient', 'laplacian') in metres."""
+        """Kernel radius of an operator (one of RADII) in metres."""
         chosen = getattr(self.radii, which)
-        default = dict(zip(("number_density", "gradient", "laplacian"), DEFAULT_RADII[self.dimension]))[which]
+        default = dict(zip(RADII, DEFAULT_RADII[self.dimension]))[which]
         return (chosen if chosen is not None else default) * self.l0
+
+    def largest_radius(self) -> float:
+        """The largest kernel radius in metres: it sets wall thickness and the neighbour cutoff."""
+        return max(self.radius(which) for which in RADII)

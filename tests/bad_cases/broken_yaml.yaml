@@ -1,0 +1,2 @@
+kind: hydrostatic
+liquid: [unclosed

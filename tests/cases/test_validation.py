@@ -1,0 +1,62 @@
+"""Short validation runs against analytic and experimental references (PHYSICS 6)."""
+import math
+
+import h5py
+import numpy as np
+import pytest
+
+from tests.conftest import CASES
+
+MARTIN_MOYCE = [(0.41, 1.11), (0.85, 1.22), (1.19, 1.44), (1.42, 1.67), (1.63, 1.89), (1.83, 2.11), (1.98, 2.33),
+                (2.19, 2.57), (2.31, 2.78), (2.50, 3.00)]
+
+
+def test_hydrostatic_2d_pressure_within_3_percent(run_case):
+    process, summary, _ = run_case(CASES / "hydrostatic_2d.yaml")
+    assert process.returncode == 0, process.stderr
+    assert summary["metrics"]["pressure_error_rel"] <= 0.03
+
+
+@pytest.mark.xfail(strict=True, reason="measured: surface particles keep moving at ~3e-2 m/s, 50x the bound "
+                   "(docs/validation.md)")
+def test_hydrostatic_2d_water_stays_still(run_case):
+    process, summary, _ = run_case(CASES / "hydrostatic_2d.yaml")
+    assert summary["metrics"]["speed_ratio"] < 1e-3
+
+
+@pytest.mark.xfail(strict=True, reason="measured: 3D pressure error 3.7 % and surface speeds ~0.3 m/s "
+                   "(docs/validation.md)")
+def test_hydrostatic_3d_short_check(run_case):
+    process, summary, _ = run_case(CASES / "hydrostatic_3d.yaml")
+    assert process.returncode == 0
+    assert summary["metrics"]["pressure_error_rel"] <= 0.03
+
+
+def test_poiseuille_implicit_viscosity_within_2_percent(run_case):
+    process, summary, _ = run_case(CASES / "poiseuille_2d.yaml")
+    assert process.returncode == 0, process.stderr
+    m = summary["metrics"]
+    assert abs(m["peak_speed_m_s"] - m["peak_speed_analytic_m_s"]) <= 0.02 * m["peak_speed_analytic_m_s"]
+
+
+def test_poiseuille_explicit_viscosity_is_caught_as_unstable(run_case):
+    process, summary, out = run_case(CASES / "poiseuille_2d.yaml", "numerics.viscosity.method=explicit")
+    assert process.returncode == 1
+    assert summary["status"] == "failed" and "unstable" in summary["reason"]
+    assert "the last good frame" in process.stderr
+    with h5py.File(out, "r") as f:
+        assert f.attrs["status"] == "failed" and "unstable" in f.attrs["status_reason"]
+        last = f["VTKHDF/Points"][-f["VTKHDF/NumberOfPoints"][-1]:]
+        assert np.isfinite(last).all() and f["VTKHDF/Steps/Values"][-1] == pytest.approx(summary["sim_time_s"])
+
+
+@pytest.mark.xfail(strict=True, reason="measured: the front leads Martin & Moyce by up to 0.28 Z/L "
+                   "(docs/validation.md)")
+def test_dam_break_front_follows_martin_moyce(run_case):
+    process, summary, _ = run_case(CASES / "dam_break_2d.yaml")
+    assert process.returncode == 0
+    front = np.array(summary["metrics"]["front"])
+    width = summary["metrics"]["column_width_m"]
+    scale = math.sqrt(2 * 9.81 / width)
+    for T, Z in MARTIN_MOYCE:
+        assert abs(np.interp(T / scale, front[:, 0], front[:, 1]) / width - Z) <= 0.15

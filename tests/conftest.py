@@ -1,0 +1,32 @@
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+CASES = ROOT / "cases"
+
+
+def droplab(*args, timeout=900, **kwargs):
+    """Run the installed CLI in a subprocess; returns CompletedProcess (text)."""
+    return subprocess.run([sys.executable, "-m", "server.cli", *map(str, args)], capture_output=True, text=True,
+                          timeout=timeout, cwd=kwargs.pop("cwd", ROOT), env={**os.environ, **kwargs.pop("env", {})})
+
+
+def summary_of(process):
+    return json.loads(process.stdout.strip().splitlines()[-1])
+
+
+@pytest.fixture
+def run_case(tmp_path):
+    """Run a case file through the CLI with --json; returns (process, summary or None, result path)."""
+    def run(case, *overrides):
+        out = tmp_path / f"{Path(case).stem}.h5"
+        args = [a for o in overrides for a in ("--set", o)]
+        process = droplab("run", case, "-o", out, "--json", "--overwrite", *args)
+        summary = summary_of(process) if process.stdout.strip() else None
+        return process, summary, out
+    return run

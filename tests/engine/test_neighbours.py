@@ -1,0 +1,39 @@
+"""Cell-list neighbour search against brute force, with and without periodic axes."""
+import numpy as np
+import pytest
+
+from engine.kernels.neighbours import NeighbourList
+
+
+def brute_force(pos, cutoff, period):
+    d = pos[None, :, :] - pos[:, None, :]
+    for axis, length in enumerate(period):
+        if length > 0:
+            d[..., axis] -= length * np.floor(d[..., axis] / length + 0.5)
+    r = np.sqrt((d ** 2).sum(-1))
+    np.fill_diagonal(r, np.inf)
+    return [set(np.nonzero(row < cutoff)[0]) for row in r]
+
+
+@pytest.mark.parametrize("dim,periodic", [(2, False), (2, True), (3, False), (3, True)])
+def test_cell_list_matches_brute_force(dim, periodic):
+    rng = np.random.default_rng(3)
+    box = np.full(dim, 1.0)
+    pos = rng.uniform(0, 1, (400 if dim == 2 else 600, dim))
+    period = np.where(np.arange(dim) == 0, 1.0 if periodic else 0.0, 0.0)
+    nl = NeighbourList(dim, np.zeros(dim), box, period, 0.2, 0.05)
+    nl.build(pos)
+    expected = brute_force(pos, 0.25, period)
+    for i in range(len(pos)):
+        assert set(nl.index[nl.start[i]:nl.start[i + 1]]) == expected[i]
+
+
+def test_list_is_rebuilt_only_when_particles_moved_half_the_skin():
+    pos = np.random.default_rng(0).uniform(0, 1, (200, 2))
+    nl = NeighbourList(2, np.zeros(2), np.ones(2), np.zeros(2), 0.1, 0.04)
+    assert nl.refresh(pos)
+    pos[0, 0] += 0.019
+    assert not nl.refresh(pos)
+    pos[0, 0] += 0.002
+    assert nl.refresh(pos)
+    assert nl.builds == 2

@@ -1,0 +1,70 @@
+"""Case specs: every bad input becomes one clear line naming the field, unit and range."""
+import json
+
+import pytest
+
+from engine.spec import CaseSpec, SpecError, load_case
+from tests.conftest import CASES, ROOT
+
+BAD = ROOT / "tests" / "bad_cases"
+
+
+def lines_for(path, *overrides):
+    with pytest.raises(SpecError) as caught:
+        load_case(path, overrides)
+    return caught.value.lines
+
+
+def test_negative_spacing_names_field_unit_and_range():
+    (line,) = lines_for(BAD / "negative_l0.yaml")
+    assert line.startswith("numerics.l0:") and "unit m" in line and "> 1e-07" in line and "got -0.001" in line
+
+
+def test_wrong_unit_magnitude_of_the_spacing_is_refused():
+    (line,) = lines_for(BAD / "centimetre_spacing_in_a_millimetre_channel.yaml")
+    assert line.startswith("numerics.l0 = 0.01 m is too coarse") and "channel_width = 0.001 m" in line
+    (line,) = lines_for(BAD / "centimetre_spacing_in_a_millimetre_channel.yaml", "numerics.l0=1")
+    assert line.startswith("numerics.l0:") and "<= 0.05" in line
+
+
+def test_unknown_key_is_named():
+    (line,) = lines_for(BAD / "unknown_key.yaml")
+    assert line.startswith("liquid.colour: unknown field") and "viscosity" in line
+
+
+def test_particle_ceiling_has_a_clear_message():
+    (line,) = lines_for(BAD / "too_many_particles.yaml")
+    assert "max_particles" in line and "particles" in line
+
+
+def test_unreadable_and_misspelt_files():
+    assert "no such file" in lines_for(ROOT / "cases" / "no_such_case.yaml")[0]
+    assert "not valid YAML" in lines_for(BAD / "broken_yaml.yaml")[0]
+    assert "must end in" in lines_for(ROOT / "README.md")[0]
+
+
+def test_each_problem_gets_its_own_line():
+    lines = lines_for(CASES / "hydrostatic_2d.yaml", "numerics.l0=-1", "liquid.density=0", "gravity=abc")
+    assert len(lines) == 3
+    assert {line.split(":")[0] for line in lines} == {"numerics.l0", "liquid.density", "gravity"}
+
+
+def test_override_sets_nested_fields_and_time_step_policy():
+    case = load_case(CASES / "dam_break_2d.yaml", ["numerics.l0=0.005", "numerics.time_step.cfl=0.1"])
+    assert case.numerics.l0 == 0.005 and case.numerics.time_step.cfl == 0.1
+    case = load_case(CASES / "dam_break_2d.yaml", ["numerics.time_step.dt=1e-4"])
+    assert case.numerics.time_step.policy == "fixed"
+    bad = lines_for(CASES / "dam_break_2d.yaml", "numerics.time_step.cfl=2")
+    assert bad[0].startswith("numerics.time_step.cfl:") and "<= 1" in bad[0]
+
+
+def test_unknown_kind():
+    from engine.spec import validate_case
+    with pytest.raises(SpecError) as caught:
+        validate_case({"kind": "volcano"})
+    assert "kind" in caught.value.lines[0] and "dam_break" in caught.value.lines[0]
+
+
+def test_schema_has_units_and_descriptions():
+    schema = json.dumps(CaseSpec.model_json_schema())
+    assert '"unit": "m"' in schema and "Particle spacing [m]" in schema and "discriminator" in schema
