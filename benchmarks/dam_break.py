@@ -1,0 +1,106 @@
+"""Dam break benchmark: run time against surge-front error over resolution (2D) plus one 3D point.
+
+Writes docs/benchmarks/dam_break.json (rows: dim, l0, particles, steps, wall_time_s, particle_steps_per_s,
+front_error_max, ms_per_step split, pressure iterations) and docs/benchmarks/dam_break.png.
+Usage: python benchmarks/dam_break.py [--quick]
+"""
+import argparse
+import json
+import math
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from engine.io.results import ResultFile  # noqa: E402
+from engine.runner import run_case  # noqa: E402
+from engine.spec import load_case  # noqa: E402
+
+MARTIN_MOYCE = np.array([(0.41, 1.11), (0.85, 1.22), (1.19, 1.44), (1.42, 1.67), (1.63, 1.89), (1.83, 2.11),
+                         (1.98, 2.33), (2.19, 2.57), (2.31, 2.78), (2.50, 3.00)])
+
+
+def front_error(summary):
+    front = np.array(summary["metrics"]["front"])
+    width = summary["metrics"]["column_width_m"]
+    scale = math.sqrt(2 * 9.81 / width)
+    z = np.interp(MARTIN_MOYCE[:, 0] / scale, front[:, 0], front[:, 1]) / width
+    return float(np.abs(z - MARTIN_MOYCE[:, 1]).max())
+
+
+def measure(case_file, overrides, workdir):
+    case = load_case(case_file, overrides)
+    out = Path(workdir) / f"{case.name}-{case.numerics.l0}.h5"
+    started = time.perf_counter()
+    outcome = run_case(case, out)
+    wall = time.perf_counter() - started
+    s = outcome.summary
+    with ResultFile(out) as result:
+        iterations = result.health()["pressure_iterations"]
+    steps = s["steps"]
+    return {
+        "dim": s["dim"], "l0": case.numerics.l0, "particles": s["particles"], "steps": steps, "status": outcome.status,
+        "wall_time_s": wall, "particle_steps_per_s": s["particles"] * steps / wall,
+        "front_error_max": front_error(s) if outcome.status == "completed" else None,
+        "ms_per_step": {part: 1e3 * seconds / steps for part, seconds in s["timing_s"].items()},
+        "pressure_iterations_mean": float(iterations.mean()), "pressure_iterations_max": int(iterations.max()),
+        "neighbour_builds": s["neighbour_builds"],
+    }
+
+
+def plot(rows, path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, (left, right) = plt.subplots(1, 2, figsize=(11, 4.2))
+    for dim, marker in ((2, "o"), (3, "s")):
+        sel = [r for r in rows if r["dim"] == dim and r["front_error_max"] is not None]
+        left.plot([r["wall_time_s"] for r in sel], [r["front_error_max"] for r in sel], marker, ls="-",
+                  label=f"{dim}D")
+        for r in sel:
+            left.annotate(f"l0={r['l0'] * 1e3:g} mm\n{r['particles']} p", (r["wall_time_s"], r["front_error_max"]),
+                          fontsize=7)
+    left.axhline(0.15, color="k", ls="--", lw=0.8, label="bar 0.15")
+    left.set(xscale="log", xlabel="wall time (s), 2 cores", ylabel="max |Z/L - Martin & Moyce|, T <= 2.5",
+             title="Dam break: run time against front error")
+    left.legend()
+    labels = [f"{r['dim']}D {r['l0'] * 1e3:g} mm" for r in rows]
+    bottom = np.zeros(len(rows))
+    for part in ("neighbours", "viscosity", "pressure", "other"):
+        values = np.array([r["ms_per_step"][part] for r in rows])
+        right.bar(labels, values, bottom=bottom, label=part)
+        bottom += values
+    right.set(ylabel="ms per step", title="Split of a step")
+    right.tick_params(axis="x", labelrotation=30)
+    right.legend()
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--quick", action="store_true", help="coarser resolutions, for a smoke run")
+    args = parser.parse_args()
+    spacings = [0.008, 0.006, 0.004] if args.quick else [0.008, 0.0055, 0.004, 0.0028, 0.002]
+    rows = []
+    with tempfile.TemporaryDirectory() as workdir:
+        measure(ROOT / "cases/dam_break_2d.yaml", ["numerics.l0=0.008", "numerics.end_time=0.01"], workdir)  # compile
+        for l0 in spacings:
+            rows.append(measure(ROOT / "cases/dam_break_2d.yaml", [f"numerics.l0={l0}"], workdir))
+            print(json.dumps(rows[-1]), flush=True)
+        rows.append(measure(ROOT / "cases/dam_break_3d.yaml", [], workdir))
+        print(json.dumps(rows[-1]), flush=True)
+    out = ROOT / "docs" / "benchmarks"
+    out.mkdir(parents=True, exist_ok=True)
+    machine = {"cores": __import__("os").cpu_count(), "note": "shared 2-core machine; compare ratios within one run"}
+    (out / "dam_break.json").write_text(json.dumps({"machine": machine, "runs": rows}, indent=1))
+    plot(rows, out / "dam_break.png")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,103 @@
+"""Pressure Poisson solver comparison on real PPE systems taken from a running 2D dam break.
+
+Compares, on the same matrices and to the same relative tolerance: the engine's numba Jacobi-PCG
+(cold and warm-started from the previous step's pressure), SciPy CG with an incomplete-LU
+preconditioner (a stand-in for ICCG) and pyamg smoothed-aggregation AMG as a CG preconditioner
+(setup included, as the matrix changes every step). Writes docs/benchmarks/pressure_solver.json.
+Needs the ``bench`` extra (scipy, pyamg).
+"""
+import json
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from engine.kernels.sparse import solve_cg  # noqa: E402
+from engine.scene import build_scene  # noqa: E402
+from engine.simulate import Simulation  # noqa: E402
+from engine.spec import load_case  # noqa: E402
+from engine.terms.pressure import assemble_pressure_system, gather_guess, number_unknowns  # noqa: E402
+from engine.kernels.operators import divergence  # noqa: E402
+
+
+def capture_system(sim, dt):
+    """Run one step's predictor part and return the PPE (matrix pieces, rhs, warm guess)."""
+    p, nl = sim.particles, sim.neighbours
+    unknown, count = number_unknowns(sim.in_equation, sim.surface)
+    div = divergence(p.position, nl.period, nl.start, nl.index, p.velocity, unknown >= 0, sim.in_equation,
+                     sim.re_n, sim.n0)
+    solver = sim.numerics.pressure
+    rows, indptr, indices, values, diag, rhs = assemble_pressure_system(
+        p.position, nl.period, nl.start, nl.index, unknown, count, sim.in_equation, sim.density, sim.re_lap,
+        sim.laplacian_coefficient, solver.compressibility / dt ** 2, div, sim.n, sim.n0, solver.relaxation, dt)
+    return indptr, indices, values, diag, rhs, gather_guess(rows, p.pressure)
+
+
+def timed(fn, repeats=3):
+    best = np.inf
+    for _ in range(repeats):
+        start = time.perf_counter()
+        result = fn()
+        best = min(best, time.perf_counter() - start)
+    return best, result
+
+
+def main(l0=0.004, tolerance=1e-8):
+    import pyamg
+    import scipy.sparse as sp
+    import scipy.sparse.linalg as spla
+
+    case = load_case(ROOT / "cases/dam_break_2d.yaml", [f"numerics.l0={l0}", "numerics.end_time=0.12"])
+    sim = Simulation(case, build_scene(case))
+    rows_out = []
+    while sim.t < case.numerics.end_time - 1e-12:
+        sim._remember_good_state()
+        dt = sim.dt_towards(case.numerics.end_time)
+        sim.step(dt)
+        if sim.steps % 60 != 0:
+            continue
+        # the state after the step is the next step's warm start; rebuild this step's system to measure it
+        indptr, indices, values, diag, rhs, guess = capture_system(sim, dt)
+        n = len(diag)
+        A = sp.csr_matrix((values, indices, indptr), shape=(n, n)) + sp.diags(diag)
+        b_norm = np.linalg.norm(rhs)
+        row = {"t_s": sim.t, "unknowns": n, "nonzeros": int(A.nnz)}
+
+        t, (it, res) = timed(lambda: solve_cg(indptr, indices, values, diag, rhs, np.zeros(n), tolerance, 100000))
+        row["jacobi_cg_cold"] = {"seconds": t, "iterations": int(it)}
+        t, (it, res) = timed(lambda: solve_cg(indptr, indices, values, diag, rhs, guess.copy(), tolerance, 100000))
+        row["jacobi_cg_warm"] = {"seconds": t, "iterations": int(it)}
+
+        def with_scipy(make_preconditioner):
+            count = [0]
+            M = make_preconditioner()
+            x, info = spla.cg(A, rhs, x0=guess.copy(), rtol=tolerance, M=M, maxiter=100000,
+                              callback=lambda xk: count.__setitem__(0, count[0] + 1))
+            assert np.linalg.norm(rhs - A @ x) <= 10 * tolerance * b_norm
+            return count[0]
+
+        def ilu():
+            factor = spla.spilu(A.tocsc(), drop_tol=0.0, fill_factor=1.0)
+            return spla.LinearOperator(A.shape, factor.solve)
+
+        t, it = timed(lambda: with_scipy(ilu))
+        row["ilu0_cg_scipy_warm"] = {"seconds": t, "iterations": it}
+
+        def amg():
+            return pyamg.smoothed_aggregation_solver(A.tocsr()).aspreconditioner(cycle="V")
+
+        t, it = timed(lambda: with_scipy(amg))
+        row["amg_cg_pyamg_warm"] = {"seconds": t, "iterations": it}
+        print(json.dumps(row), flush=True)
+        rows_out.append(row)
+    out = ROOT / "docs" / "benchmarks" / "pressure_solver.json"
+    out.write_text(json.dumps({"case": "dam_break_2d", "l0": l0, "tolerance": tolerance, "systems": rows_out},
+                              indent=1))
+
+
+if __name__ == "__main__":
+    main()
