@@ -62,8 +62,9 @@ def test_ctrl_c_stops_cleanly_and_leaves_a_valid_file(tmp_path):
                                 str(out), "--json"], cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                                text=True)
     deadline = time.time() + 300
-    while time.time() < deadline:   # wait until the run is stepping (the progress bar has printed)
+    while time.time() < deadline:   # wait until the run is stepping (health rows are in the file)
         time.sleep(0.5)
+        assert process.poll() is None, process.communicate()[1]
         if out.exists():
             try:
                 with h5py.File(out, "r", swmr=True) as f:
