@@ -70,28 +70,27 @@ def main(l0=0.004, tolerance=1e-8):
         t, (it, res) = timed(lambda: solve_cg(indptr, indices, values, diag, rhs, np.zeros(n), tolerance, 100000))
         row["jacobi_cg_cold"] = {"seconds": t, "iterations": int(it)}
         t, (it, res) = timed(lambda: solve_cg(indptr, indices, values, diag, rhs, guess.copy(), tolerance, 100000))
-        row["jacobi_cg_warm"] = {"seconds": t, "iterations": int(it)}
+        row["jacobi_cg_warm"] = {"seconds": t, "iterations": int(it), "residual": float(res)}
 
         def with_scipy(make_preconditioner):
             count = [0]
             M = make_preconditioner()
             x, info = spla.cg(A, rhs, x0=guess.copy(), rtol=tolerance, M=M, maxiter=100000,
                               callback=lambda xk: count.__setitem__(0, count[0] + 1))
-            assert np.linalg.norm(rhs - A @ x) <= 10 * tolerance * b_norm
-            return count[0]
+            return count[0], float(np.linalg.norm(rhs - A @ x) / b_norm)
 
         def ilu():
             factor = spla.spilu(A.tocsc(), drop_tol=0.0, fill_factor=1.0)
             return spla.LinearOperator(A.shape, factor.solve)
 
-        t, it = timed(lambda: with_scipy(ilu))
-        row["ilu0_cg_scipy_warm"] = {"seconds": t, "iterations": it}
+        t, (it, res) = timed(lambda: with_scipy(ilu))
+        row["ilu0_cg_scipy_warm"] = {"seconds": t, "iterations": it, "residual": res}
 
         def amg():
             return pyamg.smoothed_aggregation_solver(A.tocsr()).aspreconditioner(cycle="V")
 
-        t, it = timed(lambda: with_scipy(amg))
-        row["amg_cg_pyamg_warm"] = {"seconds": t, "iterations": it}
+        t, (it, res) = timed(lambda: with_scipy(amg))
+        row["amg_cg_pyamg_warm"] = {"seconds": t, "iterations": it, "residual": res}
         print(json.dumps(row), flush=True)
         rows_out.append(row)
     out = ROOT / "docs" / "benchmarks" / "pressure_solver.json"

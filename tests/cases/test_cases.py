@@ -2,7 +2,6 @@
 import signal
 import subprocess
 import sys
-import time
 
 import h5py
 import pytest
@@ -61,17 +60,11 @@ def test_ctrl_c_stops_cleanly_and_leaves_a_valid_file(tmp_path):
     process = subprocess.Popen([sys.executable, "-m", "server.cli", "run", str(CASES / "dam_break_2d.yaml"), "-o",
                                 str(out), "--json"], cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                                text=True)
-    deadline = time.time() + 300
-    while time.time() < deadline:   # wait until the run is stepping (health rows are in the file)
-        time.sleep(0.5)
-        assert process.poll() is None, process.communicate()[1]
-        if out.exists():
-            try:
-                with h5py.File(out, "r", swmr=True) as f:
-                    if f["health/t"].shape[0] > 0:
-                        break
-            except OSError:
-                pass
+    progress_lines = 0
+    while progress_lines < 2:       # the run is stepping once the progress bar has printed twice
+        line = process.stderr.readline()
+        assert line, "the run ended before it could be interrupted"
+        progress_lines += "steps/s" in line
     process.send_signal(signal.SIGINT)
     stdout, stderr = process.communicate(timeout=120)
     assert process.returncode == 130, stderr

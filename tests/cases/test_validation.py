@@ -17,7 +17,7 @@ def test_hydrostatic_2d_pressure_within_3_percent(run_case):
     assert summary["metrics"]["pressure_error_rel"] <= 0.03
 
 
-@pytest.mark.xfail(strict=True, reason="measured: surface particles keep moving at ~3e-2 m/s, 50x the bound "
+@pytest.mark.xfail(strict=True, reason="measured: speeds reach 0.10 m/s (0.16 sqrt(gH)), 160x the bound "
                    "(docs/validation.md)")
 def test_hydrostatic_2d_water_stays_still(run_case):
     process, summary, _ = run_case(CASES / "hydrostatic_2d.yaml")
