@@ -55,11 +55,16 @@ def test_schema_command_prints_json_schema():
     assert process.returncode == 0 and "hydrostatic" in json.dumps(schema)
 
 
+def _like_a_foreground_process():
+    """A shell starts background jobs with SIGINT ignored (so may CI); a user's terminal does not."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def test_ctrl_c_stops_cleanly_and_leaves_a_valid_file(tmp_path):
     out = tmp_path / "interrupted.h5"
     process = subprocess.Popen([sys.executable, "-m", "server.cli", "run", str(CASES / "dam_break_2d.yaml"), "-o",
                                 str(out), "--json"], cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                               text=True)
+                               text=True, preexec_fn=_like_a_foreground_process)
     progress_lines = 0
     while progress_lines < 2:       # the run is stepping once the progress bar has printed twice
         line = process.stderr.readline()
