@@ -33,7 +33,7 @@ def capture_system(sim, dt):
     solver = sim.numerics.pressure
     rows, indptr, indices, values, diag, rhs = assemble_pressure_system(
         p.position, nl.period, nl.start, nl.index, unknown, count, sim.in_equation, sim.density, sim.re_lap,
-        sim.laplacian_coefficient, solver.compressibility / dt ** 2, div, sim.n, sim.n0, solver.relaxation, dt)
+        sim.laplacian_coefficient, solver.compressibility / dt ** 2, div, 1.0, sim.n, sim.n0, solver.relaxation, dt)
     return indptr, indices, values, diag, rhs, gather_guess(rows, p.pressure)
 
 

@@ -101,6 +101,7 @@ class Simulation:
         self.neighbours = NeighbourList(d, scene.lower, scene.upper, scene.period,
                                         numerics.largest_radius(), numerics.neighbour_skin * self.l0)
         self.n = np.zeros(count)
+        self._no_divergence = np.zeros(count)
         self.surface = np.zeros(count, dtype=bool)
         self.t = 0.0
         self.steps = 0
@@ -226,11 +227,15 @@ class Simulation:
     def _solve_pressure(self, dt):
         p, nl, solver = self.particles, self.neighbours, self.numerics.pressure
         unknown, count = number_unknowns(self.in_equation, self.surface)
-        div = divergence(p.position, nl.period, nl.start, nl.index, p.velocity, unknown >= 0, self.in_equation,
-                         self.re_n, self.n0)
+        if solver.source == "mixed":
+            div = divergence(p.position, nl.period, nl.start, nl.index, p.velocity, unknown >= 0, self.in_equation,
+                             self.re_n, self.n0)
+            weight, gamma = 1.0, solver.relaxation
+        else:
+            div, weight, gamma = self._no_divergence, 0.0, solver.density_relaxation
         rows, indptr, indices, values, diag, rhs = assemble_pressure_system(
             p.position, nl.period, nl.start, nl.index, unknown, count, self.in_equation, self.density, self.re_lap,
-            self.laplacian_coefficient, solver.compressibility / dt ** 2, div, self.n, self.n0, solver.relaxation, dt)
+            self.laplacian_coefficient, solver.compressibility / dt ** 2, div, weight, self.n, self.n0, gamma, dt)
         x = gather_guess(rows, p.pressure)
         iterations, residual = solve_cg(indptr, indices, values, diag, rhs, x, solver.tolerance, solver.max_iterations)
         if iterations >= solver.max_iterations and residual > solver.tolerance:

@@ -45,8 +45,13 @@ class PressureSolver(BaseModel):
                                 ge=1.0e-14, le=1.0e-2)
     max_iterations: int = quantity(5000, unit="1", description="Iterations before the run stops as not converged",
                                    ge=1, le=1_000_000)
-    relaxation: float = quantity(0.05, unit="1", description="gamma of the number-density term of the mixed source",
+    source: Literal["mixed", "number_density"] = Field(
+        "mixed", description="Source term: velocity divergence plus a relaxed density deviation (mixed, Tanaka & "
+        "Masunaga 2010) or the density deviation alone (number_density, Koshizuka & Oka 1996).")
+    relaxation: float = quantity(0.05, unit="1", description="gamma of the density term of the mixed source",
                                  ge=0.0, le=1.0)
+    density_relaxation: float = quantity(0.2, unit="1", description="gamma_r of the number_density source",
+                                         gt=0.0, le=1.0)
     compressibility: float = quantity(1.0e-9, unit="1/Pa", description="Quasi-compressibility alpha on the diagonal",
                                       ge=0.0, le=1.0e-3)
     negative: Literal["clamp", "keep"] = Field("clamp", description="Set negative pressures to zero (clamp), "

@@ -1,10 +1,13 @@
 """Pressure: the Poisson equation of the projection and the pressure-gradient acceleration.
 
-PPE with the mixed source of Tanaka & Masunaga 2010 (PHYSICS 1.8a) and the variable-density
-Laplacian of PHYSICS 2, written as a symmetric positive-definite system for the unknown pressures:
+PPE with the variable-density Laplacian of PHYSICS 2, written as a symmetric positive-definite
+system for the unknown pressures:
 
     a sum_j 2/(rho_i + rho_j) w_ij (P_i - P_j) + (alpha/dt^2) P_i
-        = -(1/dt) <div u*>_i + gamma (n_i - n0)/(dt^2 n0),          a = 2d/(lambda n0)
+        = -c (1/dt) <div u*>_i + gamma (n_i - n0)/(dt^2 n0),          a = 2d/(lambda n0)
+
+with c = 1 and a small gamma for the mixed source of Tanaka & Masunaga 2010 (PHYSICS 1.8a), or c = 0
+and gamma_r = 0.2 for the standard number-density source of Koshizuka & Oka 1996 (PHYSICS 1, step 3).
 
 Unknowns are fluid and wall particles off the free surface; free-surface particles hold P = 0
 (Dirichlet) and dummy particles are not in the equation. The small quasi-compressibility alpha
@@ -32,7 +35,7 @@ def number_unknowns(in_equation, surface):
 
 @njit(cache=True, parallel=True)
 def assemble_pressure_system(pos, period, start, index, unknown, count, in_equation, density, re, laplacian_coefficient,
-                             compressibility_diag, divergence, n, n0, gamma, dt):
+                             compressibility_diag, divergence, divergence_weight, n, n0, gamma, dt):
     """CSR matrix (indptr, indices, values, diag) and right-hand side of the PPE."""
     rows = np.empty(count, dtype=np.int64)
     for i in range(unknown.shape[0]):
@@ -71,7 +74,7 @@ def assemble_pressure_system(pos, period, start, index, unknown, count, in_equat
                 values[k] = -c
                 k += 1
         diag[row] = d
-        rhs[row] = -divergence[i] / dt + gamma * (n[i] - n0) / (dt * dt * n0)
+        rhs[row] = -divergence_weight * divergence[i] / dt + gamma * (n[i] - n0) / (dt * dt * n0)
     return rows, indptr, indices, values, diag, rhs
 
 
