@@ -20,6 +20,25 @@ def separation(pos, i, j, axis, period):
 
 
 @njit(cache=True, inline="always")
+def _wrapped(dx, length):
+    if length > 0.0:
+        dx -= length * np.floor(dx / length + 0.5)
+    return dx
+
+
+@njit(cache=True, inline="always")
+def pair_offset(pos, i, j, period):
+    """(dx, dy, dz, r) of r_j - r_i with periodic wrapping; dz = 0 in 2D.
+
+    Kernels work on these scalars instead of small arrays, so no loop body allocates memory.
+    """
+    dx = _wrapped(pos[j, 0] - pos[i, 0], period[0])
+    dy = _wrapped(pos[j, 1] - pos[i, 1], period[1])
+    dz = _wrapped(pos[j, 2] - pos[i, 2], period[2]) if pos.shape[1] == 3 else 0.0
+    return dx, dy, dz, np.sqrt(dx * dx + dy * dy + dz * dz)
+
+
+@njit(cache=True, inline="always")
 def distance_squared(pos, i, j, period):
     r2 = 0.0
     for axis in range(pos.shape[1]):

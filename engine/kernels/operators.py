@@ -1,23 +1,39 @@
 """MPS differential operators over a neighbour list (PHYSICS 1, "Operators", and 1.8e).
 
 Every operator evaluates rows where ``rows[i]`` is true and takes neighbours j with ``include[j]``
-true and r_ij < re. They are written for any dimension d; ``n0`` and ``lam`` are the lattice
-reference values for the same radius (see :mod:`engine.kernels.weight`).
+true and r_ij < re. They serve 2D and 3D alike (the third component is zero in 2D); ``n0`` and
+``lam`` are the lattice reference values for the same radius (see :mod:`engine.kernels.weight`).
+Vector results are (N, d) arrays.
 """
 import numpy as np
 from numba import njit, prange
 
-from engine.kernels.neighbours import separation
+from engine.kernels.neighbours import pair_offset
 from engine.kernels.weight import weight
+
+# the corrective matrix is 1 on a perfect lattice; below this determinant (surfaces) it is not used
+CORRECTION_MIN_DETERMINANT = 0.3
 
 
 @njit(cache=True, inline="always")
-def _distance(pos, i, j, period, rij):
-    r2 = 0.0
-    for axis in range(pos.shape[1]):
-        rij[axis] = separation(pos, i, j, axis, period)
-        r2 += rij[axis] * rij[axis]
-    return np.sqrt(r2)
+def _solve_symmetric(dim, a00, a01, a02, a11, a12, a22, b0, b1, b2):
+    """x = A^-1 b for a symmetric 2x2 (dim 2) or 3x3 matrix, and det A; x = b where det A is small."""
+    if dim == 2:
+        det = a00 * a11 - a01 * a01
+        if det <= CORRECTION_MIN_DETERMINANT:
+            return b0, b1, b2, det
+        return (a11 * b0 - a01 * b1) / det, (a00 * b1 - a01 * b0) / det, 0.0, det
+    c00 = a11 * a22 - a12 * a12
+    c01 = a02 * a12 - a01 * a22
+    c02 = a01 * a12 - a02 * a11
+    det = a00 * c00 + a01 * c01 + a02 * c02
+    if det <= CORRECTION_MIN_DETERMINANT:
+        return b0, b1, b2, det
+    c11 = a00 * a22 - a02 * a02
+    c12 = a01 * a02 - a00 * a12
+    c22 = a00 * a11 - a01 * a01
+    return ((c00 * b0 + c01 * b1 + c02 * b2) / det, (c01 * b0 + c11 * b1 + c12 * b2) / det,
+            (c02 * b0 + c12 * b1 + c22 * b2) / det, det)
 
 
 @njit(cache=True, parallel=True)
@@ -25,46 +41,52 @@ def gradient(pos, period, start, index, field, rows, include, re, n0, corrected)
     """<grad phi>_i = (d/n0) sum (phi_j - phi^_i) r_ij w / r^2, phi^_i the local minimum.
 
     With ``corrected`` the sum is pre-multiplied by the inverse of (d/n0) sum w r(x)r/r^2
-    (Khayyer & Gotoh 2011, PHYSICS 1.8e), which makes the gradient exact for linear fields on any
-    particle arrangement; where that matrix is near singular (surfaces) the standard form is used.
+    (Khayyer & Gotoh 2011, PHYSICS 1.8e); where that matrix is near singular (surfaces) the
+    standard form is used.
     """
     n, dim = pos.shape
     out = np.zeros((n, dim))
+    scale = dim / n0
     for i in prange(n):
         if not rows[i]:
             continue
-        rij = np.empty(dim)
         lowest = field[i]
         for m in range(start[i], start[i + 1]):
             j = index[m]
-            if include[j] and _distance(pos, i, j, period, rij) < re and field[j] < lowest:
+            if include[j] and field[j] < lowest and pair_offset(pos, i, j, period)[3] < re:
                 lowest = field[j]
-        acc = np.zeros(dim)
-        moment = np.zeros((dim, dim))
+        g0 = g1 = g2 = 0.0
+        a00 = a01 = a02 = a11 = a12 = a22 = 0.0
         for m in range(start[i], start[i + 1]):
             j = index[m]
             if not include[j]:
                 continue
-            r = _distance(pos, i, j, period, rij)
+            dx, dy, dz, r = pair_offset(pos, i, j, period)
             w = weight(r, re)
             if w == 0.0:
                 continue
-            scale = (field[j] - lowest) * w / (r * r)
-            for a in range(dim):
-                acc[a] += scale * rij[a]
-                if corrected:
-                    for b in range(dim):
-                        moment[a, b] += w * rij[a] * rij[b] / (r * r)
-        use_correction = False
+            c = w / (r * r)
+            f = (field[j] - lowest) * c
+            g0 += f * dx
+            g1 += f * dy
+            g2 += f * dz
+            if corrected:
+                a00 += c * dx * dx
+                a01 += c * dx * dy
+                a02 += c * dx * dz
+                a11 += c * dy * dy
+                a12 += c * dy * dz
+                a22 += c * dz * dz
+        g0 *= scale
+        g1 *= scale
+        g2 *= scale
         if corrected:
-            moment *= dim / n0
-            det = np.linalg.det(moment)
-            use_correction = det > 0.3  # the perfect lattice gives 1; surfaces fall far below
-        if use_correction:
-            out[i] = np.linalg.solve(moment, acc) * (dim / n0)
-        else:
-            for a in range(dim):
-                out[i, a] = acc[a] * dim / n0
+            g0, g1, g2, _ = _solve_symmetric(dim, a00 * scale, a01 * scale, a02 * scale, a11 * scale, a12 * scale,
+                                             a22 * scale, g0, g1, g2)
+        out[i, 0] = g0
+        out[i, 1] = g1
+        if dim == 3:
+            out[i, 2] = g2
     return out
 
 
@@ -76,19 +98,18 @@ def divergence(pos, period, start, index, vel, rows, include, re, n0):
     for i in prange(n):
         if not rows[i]:
             continue
-        rij = np.empty(dim)
         acc = 0.0
         for m in range(start[i], start[i + 1]):
             j = index[m]
             if not include[j]:
                 continue
-            r = _distance(pos, i, j, period, rij)
+            dx, dy, dz, r = pair_offset(pos, i, j, period)
             w = weight(r, re)
             if w == 0.0:
                 continue
-            dot = 0.0
-            for a in range(dim):
-                dot += (vel[j, a] - vel[i, a]) * rij[a]
+            dot = (vel[j, 0] - vel[i, 0]) * dx + (vel[j, 1] - vel[i, 1]) * dy
+            if dim == 3:
+                dot += (vel[j, 2] - vel[i, 2]) * dz
             acc += dot * w / (r * r)
         out[i] = acc * dim / n0
     return out
@@ -103,11 +124,10 @@ def laplacian(pos, period, start, index, field, rows, include, re, n0, lam):
     for i in prange(n):
         if not rows[i]:
             continue
-        rij = np.empty(dim)
         acc = 0.0
         for m in range(start[i], start[i + 1]):
             j = index[m]
             if include[j]:
-                acc += (field[j] - field[i]) * weight(_distance(pos, i, j, period, rij), re)
+                acc += (field[j] - field[i]) * weight(pair_offset(pos, i, j, period)[3], re)
         out[i] = acc * coefficient
     return out

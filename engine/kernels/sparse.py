@@ -29,16 +29,32 @@ def dot(a, b):
 
 
 @njit(cache=True, parallel=True)
-def _axpy_pair(x, r, p, ap, alpha):
-    for i in prange(x.shape[0]):
-        x[i] += alpha * p[i]
-        r[i] -= alpha * ap[i]
+def _multiply_and_dot(indptr, indices, values, diag, p, ap):
+    """ap = A p and the product p . ap, in one pass."""
+    acc = 0.0
+    for i in prange(diag.shape[0]):
+        row = diag[i] * p[i]
+        for m in range(indptr[i], indptr[i + 1]):
+            row += values[m] * p[indices[m]]
+        ap[i] = row
+        acc += p[i] * row
+    return acc
 
 
 @njit(cache=True, parallel=True)
-def _precondition(r, diag, z):
-    for i in prange(r.shape[0]):
-        z[i] = r[i] / diag[i]
+def _step_and_precondition(x, r, z, p, ap, diag, alpha):
+    """x += alpha p, r -= alpha ap, z = r / diag; returns (r . r, r . z), in one pass."""
+    rr = 0.0
+    rz = 0.0
+    for i in prange(x.shape[0]):
+        x[i] += alpha * p[i]
+        ri = r[i] - alpha * ap[i]
+        r[i] = ri
+        zi = ri / diag[i]
+        z[i] = zi
+        rr += ri * ri
+        rz += ri * zi
+    return rr, rz
 
 
 @njit(cache=True, parallel=True)
@@ -52,7 +68,7 @@ def solve_cg(indptr, indices, values, diag, b, x, tolerance, max_iterations):
     """Solve A x = b in place; returns (iterations, ||r|| / ||b||).
 
     Converged when the residual norm falls to ``tolerance`` times the norm of b. A zero right-hand
-    side has the zero solution.
+    side has the zero solution. Each iteration is three parallel passes over the unknowns.
     """
     n = b.shape[0]
     b_norm = np.sqrt(dot(b, b))
@@ -63,21 +79,17 @@ def solve_cg(indptr, indices, values, diag, b, x, tolerance, max_iterations):
     multiply(indptr, indices, values, diag, x, r)
     for i in range(n):
         r[i] = b[i] - r[i]
-    z = np.empty(n)
-    _precondition(r, diag, z)
+    z = r / diag
     p = z.copy()
     ap = np.empty(n)
     rz = dot(r, z)
     residual = np.sqrt(dot(r, r)) / b_norm
     iterations = 0
     while residual > tolerance and iterations < max_iterations:
-        multiply(indptr, indices, values, diag, p, ap)
-        alpha = rz / dot(p, ap)
-        _axpy_pair(x, r, p, ap, alpha)
+        alpha = rz / _multiply_and_dot(indptr, indices, values, diag, p, ap)
+        rr, rz_next = _step_and_precondition(x, r, z, p, ap, diag, alpha)
         iterations += 1
-        residual = np.sqrt(dot(r, r)) / b_norm
-        _precondition(r, diag, z)
-        rz_next = dot(r, z)
+        residual = np.sqrt(rr) / b_norm
         _update_direction(z, p, rz_next / rz)
         rz = rz_next
     return iterations, residual

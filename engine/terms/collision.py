@@ -8,38 +8,34 @@ moves by dt times the velocity change, as in MPS-Basic.
 import numpy as np
 from numba import njit, prange
 
-from engine.kernels.neighbours import separation
+from engine.kernels.neighbours import pair_offset
 
 
 @njit(cache=True, parallel=True)
 def collide(pos, vel, period, start, index, kind, fluid_kind, distance, restitution, dt):
     """Apply collision impulses in place; returns the number of fluid particles that collided."""
     n, dim = pos.shape
-    change = np.zeros((n, dim))
+    change = np.zeros((n, 3))
     hits = np.zeros(n, dtype=np.int64)
-    d2 = distance * distance
     for i in prange(n):
         if kind[i] != fluid_kind:
             continue
-        rij = np.empty(dim)
         for m in range(start[i], start[i + 1]):
             j = index[m]
-            r2 = 0.0
-            for a in range(dim):
-                rij[a] = separation(pos, i, j, a, period)
-                r2 += rij[a] * rij[a]
-            if r2 >= d2 or r2 == 0.0:
+            dx, dy, dz, r = pair_offset(pos, i, j, period)
+            if r >= distance or r == 0.0:
                 continue
-            r = np.sqrt(r2)
-            approach = 0.0
-            for a in range(dim):
-                approach += (vel[j, a] - vel[i, a]) * rij[a] / r
+            ex, ey, ez = dx / r, dy / r, dz / r
+            approach = (vel[j, 0] - vel[i, 0]) * ex + (vel[j, 1] - vel[i, 1]) * ey
+            if dim == 3:
+                approach += (vel[j, 2] - vel[i, 2]) * ez
             if approach >= 0.0:
                 continue
             # equal masses share the impulse; an immovable wall takes all of it
-            share = 0.5 if kind[j] == fluid_kind else 1.0
-            for a in range(dim):
-                change[i, a] += (1.0 + restitution) * share * approach * rij[a] / r
+            impulse = (1.0 + restitution) * (0.5 if kind[j] == fluid_kind else 1.0) * approach
+            change[i, 0] += impulse * ex
+            change[i, 1] += impulse * ey
+            change[i, 2] += impulse * ez
             hits[i] = 1
     for i in prange(n):
         for a in range(dim):

@@ -8,14 +8,14 @@ particles with a momentary density dip from becoming spurious zero-pressure poin
 import numpy as np
 from numba import njit, prange
 
-from engine.kernels.neighbours import separation
+from engine.kernels.neighbours import pair_offset
 from engine.kernels.weight import weight
 
 
 @njit(cache=True, parallel=True)
 def detect_free_surface(pos, period, start, index, n, candidates, n0, beta, re, use_distribution, threshold):
     """Boolean surface flag for every particle in ``candidates`` (others get False)."""
-    count, dim = pos.shape
+    count = pos.shape[0]
     surface = np.zeros(count, dtype=np.bool_)
     for i in prange(count):
         if not candidates[i] or n[i] >= beta * n0:
@@ -23,21 +23,14 @@ def detect_free_surface(pos, period, start, index, n, candidates, n0, beta, re, 
         if not use_distribution:
             surface[i] = True
             continue
-        moment = np.zeros(dim)
-        rij = np.empty(dim)
+        m0 = m1 = m2 = 0.0
         total = 0.0
         for m in range(start[i], start[i + 1]):
-            j = index[m]
-            r2 = 0.0
-            for a in range(dim):
-                rij[a] = separation(pos, i, j, a, period)
-                r2 += rij[a] * rij[a]
-            w = weight(np.sqrt(r2), re)
+            dx, dy, dz, r = pair_offset(pos, i, index[m], period)
+            w = weight(r, re)
             total += w
-            for a in range(dim):
-                moment[a] += w * rij[a]
-        if total == 0.0:
-            surface[i] = True
-        else:
-            surface[i] = np.sqrt((moment * moment).sum()) / total > threshold
+            m0 += w * dx
+            m1 += w * dy
+            m2 += w * dz
+        surface[i] = total == 0.0 or np.sqrt(m0 * m0 + m1 * m1 + m2 * m2) / total > threshold
     return surface
