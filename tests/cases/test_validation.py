@@ -24,11 +24,9 @@ def test_hydrostatic_2d_water_stays_still(run_case):
     assert summary["metrics"]["speed_ratio"] < 1e-3
 
 
-@pytest.mark.xfail(strict=True, reason="measured: 3D pressure error 3.7 % and surface speeds ~0.3 m/s "
-                   "(docs/validation.md)")
 def test_hydrostatic_3d_short_check(run_case):
     process, summary, _ = run_case(CASES / "hydrostatic_3d.yaml")
-    assert process.returncode == 0
+    assert process.returncode == 0, process.stderr
     assert summary["metrics"]["pressure_error_rel"] <= 0.03
 
 
