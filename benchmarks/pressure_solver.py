@@ -1,9 +1,9 @@
 """Pressure Poisson solver comparison on real PPE systems taken from a running 2D dam break.
 
 Compares, on the same matrices and to the same relative tolerance: the engine's numba Jacobi-PCG
-(cold and warm-started from the previous step's pressure), SciPy CG with an incomplete-LU
-preconditioner (a stand-in for ICCG) and pyamg smoothed-aggregation AMG as a CG preconditioner
-(setup included, as the matrix changes every step). Writes docs/benchmarks/pressure_solver.json.
+(cold and warm-started from the previous step's pressure), IC(0)-preconditioned CG in numba
+(benchmarks/ic0.py; sequential triangular solves, factorisation included) and pyamg
+smoothed-aggregation AMG as a CG preconditioner (setup included, as the matrix changes every step). Writes docs/benchmarks/pressure_solver.json.
 Needs the ``bench`` extra (scipy, pyamg).
 """
 import json
@@ -11,6 +11,7 @@ import sys
 import time
 from pathlib import Path
 
+import numba
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -22,6 +23,8 @@ from engine.simulate import Simulation  # noqa: E402
 from engine.spec import load_case  # noqa: E402
 from engine.terms.pressure import assemble_pressure_system, gather_guess, number_unknowns  # noqa: E402
 from engine.kernels.operators import divergence  # noqa: E402
+
+from ic0 import solve_ic_cg  # noqa: E402  (benchmarks/ is on sys.path when run as a script)
 
 
 def capture_system(sim, dt):
@@ -46,7 +49,7 @@ def timed(fn, repeats=3):
     return best, result
 
 
-def main(l0=0.004, tolerance=1e-8):
+def main(l0=0.0028, tolerance=1e-8):
     import pyamg
     import scipy.sparse as sp
     import scipy.sparse.linalg as spla
@@ -79,12 +82,8 @@ def main(l0=0.004, tolerance=1e-8):
                               callback=lambda xk: count.__setitem__(0, count[0] + 1))
             return count[0], float(np.linalg.norm(rhs - A @ x) / b_norm)
 
-        def ilu():
-            factor = spla.spilu(A.tocsc(), drop_tol=0.0, fill_factor=1.0)
-            return spla.LinearOperator(A.shape, factor.solve)
-
-        t, (it, res) = timed(lambda: with_scipy(ilu))
-        row["ilu0_cg_scipy_warm"] = {"seconds": t, "iterations": it, "residual": res}
+        t, (it, res) = timed(lambda: solve_ic_cg(indptr, indices, values, diag, rhs, guess.copy(), tolerance, 100000))
+        row["ic0_cg_warm"] = {"seconds": t, "iterations": int(it), "residual": float(res)}
 
         def amg():
             return pyamg.smoothed_aggregation_solver(A.tocsr()).aspreconditioner(cycle="V")
@@ -94,8 +93,8 @@ def main(l0=0.004, tolerance=1e-8):
         print(json.dumps(row), flush=True)
         rows_out.append(row)
     out = ROOT / "docs" / "benchmarks" / "pressure_solver.json"
-    out.write_text(json.dumps({"case": "dam_break_2d", "l0": l0, "tolerance": tolerance, "systems": rows_out},
-                              indent=1))
+    out.write_text(json.dumps({"case": "dam_break_2d", "l0": l0, "tolerance": tolerance,
+                               "threads": numba.get_num_threads(), "systems": rows_out}, indent=1))
 
 
 if __name__ == "__main__":

@@ -4,7 +4,7 @@ Kinds are small integers inside the arrays only; the spec and the result file na
 (``KIND_NAMES``). Wall particles take part in the pressure equation; dummy particles behind them
 only fill the kernel support of the number density (PHYSICS 1, "Walls").
 """
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -22,7 +22,6 @@ class Particles:
     phase: np.ndarray = None        # (N,) int8 material index, 0 for the first liquid
     ids: np.ndarray = None          # (N,) int64, stable through the run
     pressure: np.ndarray = None     # (N,) Pa
-    extra: dict = field(default_factory=dict)
 
     def __post_init__(self):
         n = len(self.kind)

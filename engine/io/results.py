@@ -127,10 +127,6 @@ class ResultWriter:
         self._flush_health()
         self.file.flush()
 
-    def on_event(self, event):
-        _append(self.file["events"], np.array([event], dtype=EVENT_DTYPE))
-        self.file.flush()
-
     def on_finish(self, sim, status, reason):
         self._flush_health()
         self.file.close()

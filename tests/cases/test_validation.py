@@ -48,6 +48,15 @@ def test_poiseuille_explicit_viscosity_is_caught_as_unstable(run_case):
         assert np.isfinite(last).all() and f["VTKHDF/Steps/Values"][-1] == pytest.approx(summary["sim_time_s"])
 
 
+def test_a_pressure_solve_that_does_not_converge_stops_the_run(run_case):
+    process, summary, out = run_case(CASES / "dam_break_2d.yaml", "numerics.pressure.max_iterations=3",
+                                     "numerics.end_time=0.05")
+    assert process.returncode == 1
+    assert "pressure solver did not converge" in summary["reason"] and "numerics.pressure.tolerance" in summary["reason"]
+    with h5py.File(out, "r") as f:
+        assert f.attrs["status"] == "failed" and f["VTKHDF/Steps/Values"].shape[0] >= 1
+
+
 @pytest.mark.xfail(strict=True, reason="measured: the front leads Martin & Moyce by up to 0.28 Z/L "
                    "(docs/validation.md)")
 def test_dam_break_front_follows_martin_moyce(run_case):

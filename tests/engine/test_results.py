@@ -38,6 +38,8 @@ def test_file_holds_spec_version_frames_health_and_events(short_run):
         health = result.health()
         assert len(health["t"]) == outcome.summary["steps"]
         assert (health["pressure_iterations"] > 0).all() and (health["pressure_residual"] < 1e-7).all()
+        assert np.unique(health["dt"]).size > 1        # the time step adapts
+        assert np.isclose(health["t"][-1], 0.03) and np.allclose(np.cumsum(health["dt"]), health["t"])
         assert len(result.events()) == 0
         assert result.summary["metrics"]["column_width_m"] == 0.146
 
