@@ -58,7 +58,7 @@ def main(l0=0.0028, tolerance=1e-8):
     sim = Simulation(case, build_scene(case))
     rows_out = []
     while sim.t < case.numerics.end_time - 1e-12:
-        sim._remember_good_state()
+        sim.begin_step()
         dt = sim.dt_towards(case.numerics.end_time)
         sim.step(dt)
         if sim.steps % 60 != 0:

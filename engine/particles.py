@@ -40,6 +40,8 @@ class Particles:
     def dimension(self):
         return self.position.shape[1]
 
+    PER_PARTICLE = ("position", "velocity", "kind", "wall_normal", "wall_depth", "phase", "ids", "pressure")
+
     def copy(self):
         return Particles(self.position.copy(), self.velocity.copy(), self.kind.copy(), self.wall_normal.copy(),
                          self.wall_depth.copy(), self.phase.copy(), self.ids.copy(), self.pressure.copy())

@@ -22,7 +22,7 @@ from engine.kernels.neighbours import NeighbourList
 from engine.kernels.operators import divergence, gradient
 from engine.kernels.sparse import solve_cg
 from engine.kernels.weight import lattice_reference
-from engine.particles import DUMMY, FLUID
+from engine.particles import DUMMY, FLUID, Particles
 from engine.terms.collision import collide
 from engine.terms.free_surface import detect_free_surface
 from engine.terms.number_density import density_error, number_density
@@ -102,6 +102,7 @@ class Simulation:
                                         numerics.largest_radius(), numerics.neighbour_skin * self.l0)
         self.n = np.zeros(count)
         self._no_divergence = np.zeros(count)
+        self._rebuilt = False
         self.surface = np.zeros(count, dtype=bool)
         self.t = 0.0
         self.steps = 0
@@ -143,14 +144,42 @@ class Simulation:
         return dt
 
     # ---- one step --------------------------------------------------------------------------
+    def begin_step(self):
+        """Refresh the neighbour list (renumbering particles by cell when it is rebuilt) and remember the
+        state, so that a step that fails or is interrupted can be undone."""
+        p, nl = self.particles, self.neighbours
+        self.timers.start()
+        self._rebuilt = nl.is_stale(p.position)
+        if self._rebuilt:
+            self._renumber(nl.cell_order(p.position))
+            nl.build(p.position)
+        self.timers.lap("neighbours")
+        self._good = (p.position.copy(), p.velocity.copy(), p.pressure.copy(), self.t, self.steps)
+
+    PER_PARTICLE = ("density", "viscosity", "is_fluid", "in_equation")
+
+    def _renumber(self, order):
+        """Particle k becomes old particle ``order[k]`` in every per-particle array. The new arrays are made
+        first and swapped in together, so a Ctrl-C cannot leave the arrays in different orders."""
+        owners = [(self.particles, name) for name in Particles.PER_PARTICLE] + \
+                 [(self, name) for name in self.PER_PARTICLE]
+        renumbered = [(owner, name, getattr(owner, name)[order]) for owner, name in owners]
+        try:
+            for owner, name, array in renumbered:
+                setattr(owner, name, array)
+        except KeyboardInterrupt:
+            for owner, name, array in renumbered:
+                setattr(owner, name, array)
+            raise
+
     def step(self, dt):
+        """Advance by dt; call :meth:`begin_step` first."""
         p = self.particles
         nl = self.neighbours
         numerics = self.numerics
         self.timers.start()
         velocity_before = p.velocity.copy()
-        rebuilt = nl.refresh(p.position)
-        self.timers.lap("neighbours")
+        rebuilt = self._rebuilt
 
         viscosity_iterations = self._predict(dt)
         fluid = self.is_fluid
@@ -273,10 +302,6 @@ class Simulation:
     def _fail(self, reason):
         raise SimulationFailed(reason)
 
-    def _remember_good_state(self):
-        p = self.particles
-        self._good = (p.position.copy(), p.velocity.copy(), p.pressure.copy(), self.t, self.steps)
-
     def restore_last_good(self):
         """Put back the particles and time of the start of the step that failed or was interrupted."""
         p = self.particles
@@ -302,7 +327,7 @@ class Simulation:
                     status, reason = "interrupted", "stopped on request"
                     break
                 target = min(next_output, end)
-                self._remember_good_state()
+                self.begin_step()
                 health = self.step(self.dt_towards(target))
                 for obs in observers:
                     obs.on_step(self, health)

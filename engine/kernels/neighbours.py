@@ -98,27 +98,35 @@ def _neighbour_cell(cell, offset, cells_per_axis, periodic):
 
 @njit(cache=True, parallel=True)
 def _scan_pairs(pos, period, cutoff, cell_of, cell_start, cell_members, cells_per_axis, periodic,
-                offsets, start, index, count_only):
+                offsets, capacity, buffer):
+    """Neighbours of particle i go to buffer[i * capacity:]; returns the true counts (may exceed capacity)."""
     n = pos.shape[0]
     cutoff2 = cutoff * cutoff
     counts = np.zeros(n, dtype=np.int64)
     for i in prange(n):
         found = 0
-        write = 0 if count_only else start[i]
+        base = i * capacity
         for o in range(offsets.shape[0]):
             c = _neighbour_cell(cell_of[i], offsets[o], cells_per_axis, periodic)
             if c < 0:
                 continue
             for m in range(cell_start[c], cell_start[c + 1]):
                 j = cell_members[m]
-                if j == i:
-                    continue
-                if distance_squared(pos, i, j, period) < cutoff2:
-                    if not count_only:
-                        index[write + found] = j
+                if j != i and distance_squared(pos, i, j, period) < cutoff2:
+                    if found < capacity:
+                        buffer[base + found] = j
                     found += 1
         counts[i] = found
     return counts
+
+
+@njit(cache=True, parallel=True)
+def _compact(buffer, capacity, counts, start):
+    index = np.empty(start[-1], dtype=np.int32)
+    for i in prange(counts.shape[0]):
+        for k in range(counts[i]):
+            index[start[i] + k] = buffer[i * capacity + k]
+    return index
 
 
 @njit(cache=True, parallel=True)
@@ -148,32 +156,50 @@ class NeighbourList:
         self.skin = skin
         self.lower = np.asarray(lower, dtype=np.float64)
         extent = np.asarray(upper, dtype=np.float64) - self.lower
-        self.cells_per_axis = np.maximum(1, np.floor(extent / self.cutoff)).astype(np.int64)
-        # a whole number of cells per axis, each at least one cutoff wide, so periodic images line up
+        # cells of at least half a cutoff, searched two cells out: 5^d half-size cells hold 1.7x (3D) fewer
+        # candidates than 3^d full-size ones; a whole number of cells per axis keeps periodic images aligned
+        span = 2
+        self.cells_per_axis = np.maximum(1, np.floor(extent * span / self.cutoff)).astype(np.int64)
         self.cell_size = extent / self.cells_per_axis
-        self.offsets = np.array(np.meshgrid(*([[-1, 0, 1]] * dimension), indexing="ij")).reshape(dimension, -1).T
+        steps = list(range(-span, span + 1))
+        self.offsets = np.array(np.meshgrid(*([steps] * dimension), indexing="ij")).reshape(dimension, -1).T
         self.offsets = np.ascontiguousarray(self.offsets, dtype=np.int64)
+        self.capacity = 0
         self.start = np.zeros(1, dtype=np.int64)
         self.index = np.zeros(0, dtype=np.int32)
         self.reference = None
         self.builds = 0
 
+    def is_stale(self, pos):
+        """True when some particle moved more than half the skin since the last build (or none was built)."""
+        return (self.reference is None or self.reference.shape != pos.shape
+                or 2.0 * max_displacement(pos, self.reference, self.period) >= self.skin)
+
     def refresh(self, pos):
-        """Rebuild the list if any particle moved more than half the skin since the last build."""
-        if (self.reference is not None and self.reference.shape == pos.shape
-                and 2.0 * max_displacement(pos, self.reference, self.period) < self.skin):
+        """Rebuild the list if it is stale; returns whether it was rebuilt."""
+        if not self.is_stale(pos):
             return False
         self.build(pos)
         return True
 
+    def cell_order(self, pos):
+        """Particle indices sorted by cell: renumbering particles in this order keeps neighbours close in
+        memory, which makes every pair loop (and the sparse solves) far more cache-friendly."""
+        return _bin_particles(pos, self.lower, self.cell_size, self.cells_per_axis)[2]
+
     def build(self, pos):
+        """One pass into a fixed-capacity buffer, repeated with a larger capacity if some particle overflows it."""
         cell_of, cell_start, members = _bin_particles(pos, self.lower, self.cell_size, self.cells_per_axis)
-        counts = _scan_pairs(pos, self.period, self.cutoff, cell_of, cell_start, members, self.cells_per_axis,
-                             self.periodic, self.offsets, self.start, self.index, True)
+        while True:
+            buffer = np.empty(pos.shape[0] * self.capacity, dtype=np.int32)
+            counts = _scan_pairs(pos, self.period, self.cutoff, cell_of, cell_start, members, self.cells_per_axis,
+                                 self.periodic, self.offsets, self.capacity, buffer)
+            most = int(counts.max()) if counts.size else 0
+            if most <= self.capacity:
+                break
+            self.capacity = int(1.25 * most) + 8
         self.start = np.zeros(pos.shape[0] + 1, dtype=np.int64)
         np.cumsum(counts, out=self.start[1:])
-        self.index = np.empty(self.start[-1], dtype=np.int32)
-        _scan_pairs(pos, self.period, self.cutoff, cell_of, cell_start, members, self.cells_per_axis,
-                    self.periodic, self.offsets, self.start, self.index, False)
+        self.index = _compact(buffer, self.capacity, counts, self.start)
         self.reference = pos.copy()
         self.builds += 1
