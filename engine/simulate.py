@@ -178,7 +178,7 @@ class Simulation:
         nl = self.neighbours
         numerics = self.numerics
         self.timers.start()
-        velocity_before = p.velocity.copy()
+        velocity_before = self._good[1]
         rebuilt = self._rebuilt
 
         viscosity_iterations = self._predict(dt)

@@ -24,6 +24,7 @@ HEALTH_FIELDS = {
     "density_error_mean": ("f8", "1", "mean |n - n0|/n0 over fluid particles off the free surface"),
     "density_error_max": ("f8", "1", "largest |n - n0|/n0 over fluid particles off the free surface"),
     "surface_particles": ("i4", "1", "fluid particles flagged as free surface"),
+    "neighbour_rebuilt": ("u1", "1", "1 when the neighbour list was rebuilt during the step"),
 }
 EVENT_DTYPE = np.dtype([("time_s", "f8"), ("kind", "S24"), ("volume_m3", "f8"), ("position_m", "f8", (3,)),
                         ("velocity_m_s", "f8", (3,)), ("equivalent_diameter_m", "f8")])

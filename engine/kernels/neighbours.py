@@ -77,16 +77,14 @@ def _bin_particles(pos, lower, cell_size, cells_per_axis):
 
 
 @njit(cache=True, inline="always")
-def _neighbour_cell(cell, offset, cells_per_axis, periodic):
-    """Linear index of the cell at ``offset`` from ``cell``, or -1 outside a bounded axis."""
-    dim = offset.shape[0]
-    rest = cell
+def _neighbour_cell(home, offset, cells_per_axis, periodic):
+    """Linear index of the cell at ``offset`` from the cell with coordinates ``home``, or -1 outside a
+    bounded axis."""
     result = 0
     stride = 1
-    for axis in range(dim):
+    for axis in range(offset.shape[0]):
         m = cells_per_axis[axis]
-        k = rest % m + offset[axis]
-        rest //= m
+        k = home[axis] + offset[axis]
         if k < 0 or k >= m:
             if not periodic[axis]:
                 return -1
@@ -103,11 +101,17 @@ def _scan_pairs(pos, period, cutoff, cell_of, cell_start, cell_members, cells_pe
     n = pos.shape[0]
     cutoff2 = cutoff * cutoff
     counts = np.zeros(n, dtype=np.int64)
+    dim = offsets.shape[1]
     for i in prange(n):
         found = 0
         base = i * capacity
+        home = np.empty(dim, dtype=np.int64)
+        rest = cell_of[i]
+        for axis in range(dim):
+            home[axis] = rest % cells_per_axis[axis]
+            rest //= cells_per_axis[axis]
         for o in range(offsets.shape[0]):
-            c = _neighbour_cell(cell_of[i], offsets[o], cells_per_axis, periodic)
+            c = _neighbour_cell(home, offsets[o], cells_per_axis, periodic)
             if c < 0:
                 continue
             for m in range(cell_start[c], cell_start[c + 1]):
