@@ -68,3 +68,14 @@ def test_unknown_kind():
 def test_schema_has_units_and_descriptions():
     schema = json.dumps(CaseSpec.model_json_schema())
     assert '"unit": "m"' in schema and "Particle spacing [m]" in schema and "discriminator" in schema
+
+
+def test_json_case_files_read_like_yaml(tmp_path):
+    import yaml
+    data = yaml.safe_load((CASES / "poiseuille_2d.yaml").read_text())
+    path = tmp_path / "channel.json"
+    path.write_text(json.dumps(data))
+    case = load_case(path, ["numerics.l0=1e-4"])
+    assert case.kind == "poiseuille" and case.name == "channel" and case.liquid.viscosity == 0.742
+    path.write_text("{not json")
+    assert "not valid JSON" in lines_for(path)[0]
