@@ -4,6 +4,7 @@ Every problem becomes one line naming the field path, the value given, its unit 
 range, collected in :class:`SpecError`; nothing is simulated or written before a spec is valid.
 """
 import json
+import types
 import typing
 from pathlib import Path
 
@@ -92,13 +93,13 @@ def load_case(path, overrides=()):
 
 
 def _describe(item, model) -> str:
-    names, field = _resolve(model, item["loc"])
+    names, field, _ = _walk(model, item["loc"])
     where = ".".join(names)
     message = item["msg"].removeprefix("Value error, ")
     if not where:      # a check across fields: its message names the fields itself
         return message
     if item["type"] == "extra_forbidden":
-        allowed = _field_names(model, item["loc"][:-1])
+        allowed = sorted({name for cls in _walk(model, item["loc"][:-1])[2] for name in cls.model_fields})
         return f"{where}: unknown field{' (allowed: ' + ', '.join(allowed) + ')' if allowed else ''}"
     details = []
     if item["type"] != "missing" and "input" in item and not isinstance(item["input"], (dict, list)):
@@ -106,7 +107,7 @@ def _describe(item, model) -> str:
     if field is not None:
         unit = (field.json_schema_extra or {}).get("unit") if isinstance(field.json_schema_extra, dict) else None
         if unit:
-            details.append(f"unit {unit}")
+            details.append("dimensionless" if unit == "1" else f"unit {unit}")
         bounds = _bounds(field)
         if bounds:
             details.append(f"allowed {bounds}")
@@ -118,47 +119,34 @@ def _members(annotation):
     origin = typing.get_origin(annotation)
     if origin is typing.Annotated:
         return _members(typing.get_args(annotation)[0])
-    if origin in (typing.Union, getattr(__import__("types"), "UnionType", None)):
+    if origin in (typing.Union, types.UnionType):
         return [m for arg in typing.get_args(annotation) for m in _members(arg)]
     return [annotation] if isinstance(annotation, type) and issubclass(annotation, BaseModel) else []
 
 
-def _resolve(model, loc):
-    """Field names along ``loc`` (discriminator tags dropped) and the FieldInfo of the last one."""
+def _walk(model, loc):
+    """Follow an error location through the models.
+
+    Returns the field names along ``loc`` (discriminator tags such as 'adaptive' dropped), the FieldInfo of
+    the last field (None if unknown) and the model classes that the location ends in.
+    """
     names, field, current = [], None, [model]
     for part in loc:
-        found = None
-        for cls in current:
-            if isinstance(part, str) and part in cls.model_fields:
-                found = cls.model_fields[part]
-                break
-        if found is None:
-            # a discriminator tag such as 'adaptive' selects one member of a union: keep the members that match
-            tagged = [cls for cls in current if any(
-                typing.get_args(f.annotation) == (part,) for f in cls.model_fields.values())]
-            if tagged:
-                current = tagged
-                continue
-            names.append(str(part))
-            field = None
+        found = next((cls.model_fields[part] for cls in current
+                      if isinstance(part, str) and part in cls.model_fields), None)
+        if found is not None:
+            names.append(part)
+            field = found
+            current = _members(found.annotation)
             continue
-        names.append(part)
-        field = found
-        current = _members(found.annotation)
-    return names, field
-
-
-def _field_names(model, loc):
-    current = [model]
-    for part in loc:
-        nxt = []
-        for cls in current:
-            if part in cls.model_fields:
-                nxt += _members(cls.model_fields[part].annotation)
-        tagged = [cls for cls in current if any(typing.get_args(f.annotation) == (part,)
-                                                for f in cls.model_fields.values())]
-        current = nxt or tagged
-    return sorted({name for cls in current for name in cls.model_fields})
+        tagged = [cls for cls in current
+                  if any(typing.get_args(f.annotation) == (part,) for f in cls.model_fields.values())]
+        if tagged:          # a tag selects the members of a union that carry it
+            current = tagged
+        else:
+            names.append(str(part))
+            field, current = None, []
+    return names, field, current
 
 
 def _bounds(field) -> str:
@@ -167,8 +155,6 @@ def _bounds(field) -> str:
         for attr, symbol in (("gt", ">"), ("ge", ">="), ("lt", "<"), ("le", "<=")):
             if isinstance(constraint, getattr(annotated_types, attr.capitalize())):
                 words.append(f"{symbol} {getattr(constraint, attr):g}")
-    literal = [a for a in typing.get_args(field.annotation)] if typing.get_origin(field.annotation) is typing.Literal \
-        else []
-    if literal:
-        words.append("one of " + ", ".join(repr(v) for v in literal))
+    if typing.get_origin(field.annotation) is typing.Literal:
+        words.append("one of " + ", ".join(repr(v) for v in typing.get_args(field.annotation)))
     return " and ".join(words)
