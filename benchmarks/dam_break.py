@@ -25,6 +25,10 @@ MARTIN_MOYCE = np.array([(0.41, 1.11), (0.85, 1.22), (1.19, 1.44), (1.42, 1.67),
                          (1.98, 2.33), (2.19, 2.57), (2.31, 2.78), (2.50, 3.00)])
 
 
+VARIANTS = [["numerics.pressure.tolerance=1e-6"], ["numerics.time_step.cfl=0.1"], ["numerics.time_step.cfl=0.4"],
+            ["numerics.gradient=standard"]]
+
+
 def front_error(summary):
     front = np.array(summary["metrics"]["front"])
     width = summary["metrics"]["column_width_m"]
@@ -58,8 +62,12 @@ def plot(rows, path):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     fig, (left, right) = plt.subplots(1, 2, figsize=(11, 4.2))
+    for r in rows:
+        if "variant" in r and r["front_error_max"] is not None:
+            left.plot(r["wall_time_s"], r["front_error_max"], "^", color="tab:green")
+            left.annotate(r["variant"], (r["wall_time_s"], r["front_error_max"]), fontsize=7, color="tab:green")
     for dim, marker in ((2, "o"), (3, "s")):
-        sel = [r for r in rows if r["dim"] == dim and r["front_error_max"] is not None]
+        sel = [r for r in rows if r["dim"] == dim and r["front_error_max"] is not None and "variant" not in r]
         left.plot([r["wall_time_s"] for r in sel], [r["front_error_max"] for r in sel], marker, ls="-",
                   label=f"{dim}D")
         for r in sel:
@@ -69,6 +77,7 @@ def plot(rows, path):
     left.set(xscale="log", xlabel="wall time (s), 2 cores", ylabel="max |Z/L - Martin & Moyce|, T <= 2.5",
              title="Dam break: run time against front error")
     left.legend()
+    rows = [r for r in rows if "variant" not in r]
     labels = [f"{r['dim']}D {r['l0'] * 1e3:g} mm" for r in rows]
     bottom = np.zeros(len(rows))
     for part in ("neighbours", "viscosity", "pressure", "other"):
@@ -92,6 +101,12 @@ def main():
         measure(ROOT / "cases/dam_break_2d.yaml", ["numerics.l0=0.008", "numerics.end_time=0.01"], workdir)  # compile
         for l0 in spacings:
             rows.append(measure(ROOT / "cases/dam_break_2d.yaml", [f"numerics.l0={l0}"], workdir))
+            print(json.dumps(rows[-1]), flush=True)
+        # at one resolution: a looser pressure tolerance and other time-step factors (speed against error)
+        for variant in VARIANTS:
+            row = measure(ROOT / "cases/dam_break_2d.yaml", ["numerics.l0=0.004", *variant], workdir)
+            row["variant"] = " ".join(v.removeprefix("numerics.") for v in variant)
+            rows.append(row)
             print(json.dumps(rows[-1]), flush=True)
         rows.append(measure(ROOT / "cases/dam_break_3d.yaml", [], workdir))
         print(json.dumps(rows[-1]), flush=True)
