@@ -72,8 +72,9 @@ def _print_summary(summary, as_json, stream=sys.stdout):
         return
     stream.write(f"case {summary['case']} ({summary['kind']}, {summary['dim']}D): {summary['status']}"
                  f"{' - ' + summary['reason'] if summary.get('reason') else ''}\n")
+    wall = summary.get("wall_time_s")
     stream.write(f"  {summary['particles']} particles, {summary['steps']} steps, {summary['sim_time_s']:.4g} s "
-                 f"simulated in {summary['wall_time_s']:.1f} s of wall time\n")
+                 f"simulated{f' in {wall:.1f} s of wall time' if wall is not None else ''}\n")
     for name, value in summary.get("metrics", {}).items():
         if isinstance(value, list):
             value = f"[{len(value)} values]"
@@ -113,27 +114,26 @@ def command_run(args):
     return {"completed": 0, "failed": EXIT_FAILED, "interrupted": EXIT_INTERRUPTED}[outcome.status]
 
 
+def _summary_of_unfinished(result):
+    """What a file whose writer never finished (killed, power cut) can still tell."""
+    health = result.health()
+    return {"case": result.attrs.get("case_name"), "kind": result.attrs.get("case_kind"),
+            "dim": int(result.attrs["dimension"]),
+            "particles": len(result.frame(-1)["id"]) if result.frame_count else 0, "steps": len(health["t"]),
+            "sim_time_s": float(health["t"][-1]) if len(health["t"]) else 0.0, "wall_time_s": None,
+            "status": result.status, "reason": "the writer did not finish this file; frames up to the last "
+            "flush are readable", "metrics": {}}
+
+
 def command_report(args):
     from engine.io.results import ResultFile
     try:
         with ResultFile(args.result) as result:
-            summary = result.summary
-            if not summary:
-                health = result.health()
-                summary = {"case": result.attrs.get("case_name"), "kind": result.attrs.get("case_kind"),
-                           "dim": int(result.attrs["dimension"]), "particles": None, "steps": len(health["t"]),
-                           "sim_time_s": float(health["t"][-1]) if len(health["t"]) else 0.0, "wall_time_s": None,
-                           "status": result.status, "reason": "the writer did not finish this file", "metrics": {}}
+            summary = result.summary or _summary_of_unfinished(result)
     except (OSError, ValueError, KeyError) as error:
         print(f"droplab: cannot read {args.result}: {error}", file=sys.stderr)
         return EXIT_BAD_INPUT
-    if args.json:
-        _print_summary(summary, True)
-    else:
-        summary = dict(summary)
-        summary.setdefault("wall_time_s", 0.0)
-        _print_summary({**summary, "wall_time_s": summary["wall_time_s"] or 0.0,
-                        "particles": summary["particles"] or 0}, False)
+    _print_summary(summary, args.json)
     return 0
 
 

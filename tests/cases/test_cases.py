@@ -78,3 +78,23 @@ def test_ctrl_c_stops_cleanly_and_leaves_a_valid_file(tmp_path):
     with h5py.File(out, "r") as f:
         assert f.attrs["status"] == "interrupted"
         assert f["VTKHDF/Steps/Values"].shape[0] >= 2
+
+
+def test_a_killed_run_leaves_a_readable_partial_file(tmp_path):
+    out = tmp_path / "killed.h5"
+    process = subprocess.Popen([sys.executable, "-m", "server.cli", "run", str(CASES / "dam_break_2d.yaml"), "-o",
+                                str(out), "--set", "numerics.output_interval=0.005"], cwd=ROOT,
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    progress_lines = 0
+    while progress_lines < 3:
+        line = process.stderr.readline()
+        assert line, "the run ended before it could be killed"
+        progress_lines += "steps/s" in line
+    process.send_signal(signal.SIGKILL)
+    process.communicate(timeout=60)
+    report = droplab("report", out, "--json")
+    assert report.returncode == 0, report.stderr
+    summary = summary_of(report)
+    assert summary["status"] == "running" and "did not finish" in summary["reason"]
+    assert summary["steps"] > 0 and summary["particles"] > 0
+    assert "simulated" in droplab("report", out).stdout
