@@ -324,7 +324,7 @@ class Simulation:
         try:
             while self.t < end * (1 - 1e-12):
                 if stop_requested():
-                    status, reason = "interrupted", "stopped on request"
+                    status, reason = "interrupted", "stopped on request (Ctrl-C or a cancel)"
                     break
                 target = min(next_output, end)
                 self.begin_step()

@@ -6,6 +6,7 @@ Exit codes: 0 completed, 1 the simulation failed (reason printed, last good fram
 import argparse
 import json
 import math
+import signal
 import sys
 import time
 from pathlib import Path
@@ -54,6 +55,20 @@ class ProgressBar(Observer):
             self.stream.flush()
 
 
+class StopOnCtrlC:
+    """The first Ctrl-C asks the run to stop after the current step (so no frame is half-written);
+    a second one aborts at once."""
+
+    def __init__(self):
+        self.requested = False
+
+    def __call__(self, signum, frame):
+        if self.requested:
+            raise KeyboardInterrupt
+        self.requested = True
+        print("\ndroplab: stopping after this step (Ctrl-C again to abort)", file=sys.stderr)
+
+
 def _duration(seconds):
     if not math.isfinite(seconds):
         return "--"
@@ -99,11 +114,15 @@ def command_run(args):
 
     print(f"droplab: running {case.name} ({case.kind}, {case.numerics.dimension}D, l0 = {case.numerics.l0:g} m) "
           f"-> {output}", file=sys.stderr)
+    stopper = StopOnCtrlC()
+    previous = signal.signal(signal.SIGINT, stopper)
     try:
-        outcome = run_case(case, output, [ProgressBar()])
+        outcome = run_case(case, output, [ProgressBar()], stop_requested=lambda: stopper.requested)
     except OSError as error:
         print(f"droplab: cannot write {output}: {error}", file=sys.stderr)
         return EXIT_FAILED
+    finally:
+        signal.signal(signal.SIGINT, previous)
     if outcome.status == "failed":
         print(f"droplab: the simulation failed: {outcome.reason}; the last good frame is in {output}",
               file=sys.stderr)
