@@ -229,6 +229,10 @@ class Simulation:
         """u* from viscosity and the body force on fluid particles; returns CG iterations."""
         p, nl, visc = self.particles, self.neighbours, self.numerics.viscosity
         gap = 0.1 * self.l0
+        if visc.method == "none":
+            p.velocity[self.is_fluid] += dt * self.body
+            self.timers.lap("viscosity")
+            return 0
         if visc.method == "explicit":
             accel = explicit_viscous_acceleration(p.position, p.velocity, nl.period, nl.start, nl.index, p.kind, FLUID,
                                                   self.density, self.viscosity, p.wall_normal, p.wall_depth, gap,

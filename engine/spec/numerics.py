@@ -61,8 +61,9 @@ class PressureSolver(BaseModel):
 class Viscosity(BaseModel):
     """How the viscous term is integrated (PHYSICS 1.9)."""
     model_config = STRICT
-    method: Literal["implicit", "explicit"] = Field("implicit", description="Backward Euler with CG (implicit) or "
-                                                    "forward Euler (explicit).")
+    method: Literal["implicit", "explicit", "none"] = Field(
+        "implicit", description="Backward Euler with CG (implicit), forward Euler (explicit), or no viscous term "
+        "(none: inviscid, for flows where viscosity does not matter, such as a water dam break at this scale).")
     tolerance: float = quantity(1.0e-10, unit="1", description="Relative residual of the implicit solve",
                                 ge=1.0e-14, le=1.0e-2)
     max_iterations: int = quantity(2000, unit="1", description="Iterations before the run stops as not converged",

@@ -37,6 +37,18 @@ def test_poiseuille_implicit_viscosity_within_2_percent(run_case):
     assert abs(m["peak_speed_m_s"] - m["peak_speed_analytic_m_s"]) <= 0.02 * m["peak_speed_analytic_m_s"]
 
 
+def test_without_viscosity_the_channel_accelerates_freely(run_case):
+    """viscosity.method = none removes the term: the body force then accelerates the fluid uniformly."""
+    process, summary, out = run_case(CASES / "poiseuille_2d.yaml", "numerics.viscosity.method=none",
+                                     "numerics.end_time=1e-3")
+    assert process.returncode == 0, process.stderr
+    with h5py.File(out, "r") as f:
+        count = f["VTKHDF/NumberOfPoints"][-1]
+        velocity = f["VTKHDF/PointData/velocity"][-count:, 0]
+        fluid = f["VTKHDF/PointData/kind"][-count:] == 0
+    assert np.allclose(velocity[fluid], 9.8 * 1e-3, rtol=1e-3)
+
+
 def test_poiseuille_explicit_viscosity_is_caught_as_unstable(run_case):
     process, summary, out = run_case(CASES / "poiseuille_2d.yaml", "numerics.viscosity.method=explicit")
     assert process.returncode == 1
