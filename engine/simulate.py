@@ -291,20 +291,17 @@ class Simulation:
         for name, values in (("position", p.position[fluid]), ("velocity", p.velocity[fluid]),
                              ("pressure", p.pressure[fluid])):
             if not np.isfinite(values).all():
-                self._fail(f"non-finite {name} at t = {self.t:.6g} s (step {self.steps})")
+                raise SimulationFailed(f"non-finite {name} at t = {self.t:.6g} s (step {self.steps})")
         bounded = self.scene.period <= 0
         pos = p.position[fluid][:, bounded]
         outside = (pos < self.scene.lower[bounded]).any(axis=1) | (pos > self.scene.upper[bounded]).any(axis=1)
         if outside.any():
-            self._fail(f"{int(outside.sum())} particles left the domain at t = {self.t:.6g} s (step {self.steps}); "
+            raise SimulationFailed(f"{int(outside.sum())} particles left the domain at t = {self.t:.6g} s (step {self.steps}); "
                        f"max speed {health.max_speed:.3g} m/s")
         if self.numerics.time_step.policy == "fixed" and health.max_speed * health.dt > self.l0:
-            self._fail(f"unstable at the fixed time step: a particle moved {health.max_speed * health.dt / self.l0:.3g} "
+            raise SimulationFailed(f"unstable at the fixed time step: a particle moved {health.max_speed * health.dt / self.l0:.3g} "
                        f"l0 in one step at t = {self.t:.6g} s (max speed {health.max_speed:.3g} m/s, dt = "
                        f"{health.dt:g} s)")
-
-    def _fail(self, reason):
-        raise SimulationFailed(reason)
 
     def restore_last_good(self):
         """Put back the particles and time of the start of the step that failed or was interrupted."""

@@ -10,9 +10,15 @@ ROOT = Path(__file__).resolve().parents[1]
 CASES = ROOT / "cases"
 
 
+def droplab_command():
+    """The installed ``droplab`` entry point beside this interpreter (the module if it is not installed)."""
+    script = Path(sys.executable).with_name("droplab")
+    return [str(script)] if script.exists() else [sys.executable, "-m", "server.cli"]
+
+
 def droplab(*args, timeout=900, **kwargs):
-    """Run the installed CLI in a subprocess; returns CompletedProcess (text)."""
-    return subprocess.run([sys.executable, "-m", "server.cli", *map(str, args)], capture_output=True, text=True,
+    """Run the CLI in a subprocess; returns CompletedProcess (text)."""
+    return subprocess.run([*droplab_command(), *map(str, args)], capture_output=True, text=True,
                           timeout=timeout, cwd=kwargs.pop("cwd", ROOT), env={**os.environ, **kwargs.pop("env", {})})
 
 

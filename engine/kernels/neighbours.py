@@ -10,17 +10,8 @@ from numba import njit, prange
 
 
 @njit(cache=True, inline="always")
-def separation(pos, i, j, axis, period):
-    """Component ``axis`` of r_j - r_i, wrapped to the nearest image on a periodic axis."""
-    dx = pos[j, axis] - pos[i, axis]
-    length = period[axis]
-    if length > 0.0:
-        dx -= length * np.floor(dx / length + 0.5)
-    return dx
-
-
-@njit(cache=True, inline="always")
 def _wrapped(dx, length):
+    """A coordinate difference wrapped to the nearest image on a periodic axis (length > 0)."""
     if length > 0.0:
         dx -= length * np.floor(dx / length + 0.5)
     return dx
@@ -42,7 +33,7 @@ def pair_offset(pos, i, j, period):
 def distance_squared(pos, i, j, period):
     r2 = 0.0
     for axis in range(pos.shape[1]):
-        dx = separation(pos, i, j, axis, period)
+        dx = _wrapped(pos[j, axis] - pos[i, axis], period[axis])
         r2 += dx * dx
     return r2
 
@@ -140,10 +131,7 @@ def max_displacement(pos, reference, period):
     for i in prange(n):
         r2 = 0.0
         for axis in range(pos.shape[1]):
-            dx = pos[i, axis] - reference[i, axis]
-            length = period[axis]
-            if length > 0.0:
-                dx -= length * np.floor(dx / length + 0.5)
+            dx = _wrapped(pos[i, axis] - reference[i, axis], period[axis])
             r2 += dx * dx
         worst[i] = r2
     return np.sqrt(worst.max()) if n > 0 else 0.0

@@ -9,14 +9,14 @@ the plain MPS Laplacian would do (a 28 % error in the Poiseuille peak speed at r
 """
 from numba import njit
 
-from engine.kernels.neighbours import separation
+from engine.kernels.neighbours import pair_offset
 
 
 @njit(cache=True, inline="always")
 def mirror_factor(pos, i, j, period, wall_normal, wall_depth, closest_gap):
     """beta = 1 + d_j / max(d_i, closest_gap) for fluid i and wall or dummy particle j."""
-    gap = 0.0
-    for a in range(pos.shape[1]):
-        gap -= separation(pos, i, j, a, period) * wall_normal[j, a]
-    gap -= wall_depth[j]
+    dx, dy, dz, _ = pair_offset(pos, i, j, period)
+    gap = -(dx * wall_normal[j, 0] + dy * wall_normal[j, 1]) - wall_depth[j]
+    if pos.shape[1] == 3:
+        gap -= dz * wall_normal[j, 2]
     return 1.0 + wall_depth[j] / max(gap, closest_gap)

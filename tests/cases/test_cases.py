@@ -1,12 +1,11 @@
 """Every shipped case runs a few steps; bad input exits with 2 naming the field; failures stop cleanly."""
 import signal
 import subprocess
-import sys
 
 import h5py
 import pytest
 
-from tests.conftest import CASES, ROOT, droplab, summary_of
+from tests.conftest import CASES, ROOT, droplab, droplab_command, summary_of
 
 SHIPPED = sorted(CASES.glob("*.yaml"))
 BAD = sorted((ROOT / "tests" / "bad_cases").glob("*.yaml"))
@@ -62,7 +61,7 @@ def _like_a_foreground_process():
 
 def test_ctrl_c_stops_cleanly_and_leaves_a_valid_file(tmp_path):
     out = tmp_path / "interrupted.h5"
-    process = subprocess.Popen([sys.executable, "-m", "server.cli", "run", str(CASES / "dam_break_2d.yaml"), "-o",
+    process = subprocess.Popen([*droplab_command(), "run", str(CASES / "dam_break_2d.yaml"), "-o",
                                 str(out), "--json"], cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                                text=True, preexec_fn=_like_a_foreground_process)
     progress_lines = 0
@@ -82,7 +81,7 @@ def test_ctrl_c_stops_cleanly_and_leaves_a_valid_file(tmp_path):
 
 def test_a_killed_run_leaves_a_readable_partial_file(tmp_path):
     out = tmp_path / "killed.h5"
-    process = subprocess.Popen([sys.executable, "-m", "server.cli", "run", str(CASES / "dam_break_2d.yaml"), "-o",
+    process = subprocess.Popen([*droplab_command(), "run", str(CASES / "dam_break_2d.yaml"), "-o",
                                 str(out), "--set", "numerics.output_interval=0.005"], cwd=ROOT,
                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     progress_lines = 0
