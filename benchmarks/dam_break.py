@@ -6,7 +6,6 @@ Usage: python benchmarks/dam_break.py [--quick]
 """
 import argparse
 import json
-import math
 import sys
 import tempfile
 import time
@@ -21,22 +20,6 @@ from engine.io.results import ResultFile  # noqa: E402
 from engine.runner import run_case  # noqa: E402
 from engine.spec import load_case  # noqa: E402
 
-MARTIN_MOYCE = np.array([(0.41, 1.11), (0.85, 1.22), (1.19, 1.44), (1.42, 1.67), (1.63, 1.89), (1.83, 2.11),
-                         (1.98, 2.33), (2.19, 2.57), (2.31, 2.78), (2.50, 3.00)])
-
-
-VARIANTS = [["numerics.pressure.tolerance=1e-6"], ["numerics.time_step.cfl=0.1"], ["numerics.time_step.cfl=0.4"],
-            ["numerics.gradient=standard"]]
-
-
-def front_error(summary):
-    front = np.array(summary["metrics"]["front"])
-    width = summary["metrics"]["column_width_m"]
-    scale = math.sqrt(2 * 9.81 / width)
-    z = np.interp(MARTIN_MOYCE[:, 0] / scale, front[:, 0], front[:, 1]) / width
-    return float(np.abs(z - MARTIN_MOYCE[:, 1]).max())
-
-
 def measure(case_file, overrides, workdir):
     case = load_case(case_file, overrides)
     out = Path(workdir) / f"{case.name}-{case.numerics.l0}.h5"
@@ -50,7 +33,7 @@ def measure(case_file, overrides, workdir):
     return {
         "dim": s["dim"], "l0": case.numerics.l0, "particles": s["particles"], "steps": steps, "status": outcome.status,
         "wall_time_s": wall, "particle_steps_per_s": s["particles"] * steps / wall,
-        "front_error_max": front_error(s) if outcome.status == "completed" else None,
+        "front_error_max": s["metrics"]["front_deviation_martin_moyce"] if outcome.status == "completed" else None,
         "ms_per_step": {part: 1e3 * seconds / steps for part, seconds in s["timing_s"].items()},
         "pressure_iterations_mean": float(iterations.mean()), "pressure_iterations_max": int(iterations.max()),
         "neighbour_builds": s["neighbour_builds"],

@@ -3,7 +3,8 @@
 - hydrostatic: ``pressure_error_rel``, the largest deviation of the layer-averaged, time-averaged pressure
   from rho g (H - z) below 5 l0 of depth, over rho g H; ``max_speed_m_s`` and ``speed_ratio`` (over sqrt(g H)).
 - dam_break: ``front``, [[t_s, Z_m], ...] with Z the leading edge's distance from the wall behind the column,
-  and ``column_width_m``.
+  ``column_width_m``, and ``front_deviation_martin_moyce`` (largest |Z/L - Martin & Moyce 1952| over their points
+  up to T = 2.5 that the run reached, ``martin_moyce_points`` of them).
 - poiseuille: ``peak_speed_m_s``, the vertex of the parabola through the three layer-averaged speeds around
   the maximum (the layers sit l0/2 off the centreline), and ``peak_speed_analytic_m_s``, the transient
   plane-Poiseuille solution (PHYSICS 6) at the vertex height and the final time.
@@ -12,6 +13,7 @@ import math
 
 import numpy as np
 
+from engine.observe.references import front_deviation
 from engine.simulate import Observer
 
 
@@ -69,7 +71,9 @@ class FrontProbe(Observer):
         series = self.front
         stride = max(1, len(series) // 400)
         kept = series[::stride] + ([series[-1]] if series and (len(series) - 1) % stride else [])
-        return {"front": kept, "column_width_m": self.case.column_width}
+        deviation, points = front_deviation(series, self.case.column_width, self.case.gravity)
+        return {"front": kept, "column_width_m": self.case.column_width,
+                "front_deviation_martin_moyce": deviation, "martin_moyce_points": points}
 
 
 def poiseuille_speed(y, t, width, force, nu, terms=200):

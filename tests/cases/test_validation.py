@@ -7,10 +7,6 @@ import pytest
 
 from tests.conftest import CASES
 
-MARTIN_MOYCE = [(0.41, 1.11), (0.85, 1.22), (1.19, 1.44), (1.42, 1.67), (1.63, 1.89), (1.83, 2.11), (1.98, 2.33),
-                (2.19, 2.57), (2.31, 2.78), (2.50, 3.00)]
-
-
 def test_hydrostatic_2d_pressure_within_3_percent(run_case):
     process, summary, _ = run_case(CASES / "hydrostatic_2d.yaml")
     assert process.returncode == 0, process.stderr
@@ -69,13 +65,23 @@ def test_a_pressure_solve_that_does_not_converge_stops_the_run(run_case):
         assert f.attrs["status"] == "failed" and f["VTKHDF/Steps/Values"].shape[0] >= 1
 
 
-@pytest.mark.xfail(strict=True, reason="measured: the front leads Martin & Moyce by up to 0.28 Z/L "
+@pytest.mark.xfail(strict=True, reason="measured: the front leads Martin & Moyce by 0.37 Z/L at l0 = 4 mm "
                    "(docs/validation.md)")
 def test_dam_break_front_follows_martin_moyce(run_case):
     process, summary, _ = run_case(CASES / "dam_break_2d.yaml")
     assert process.returncode == 0
-    front = np.array(summary["metrics"]["front"])
-    width = summary["metrics"]["column_width_m"]
-    scale = math.sqrt(2 * 9.81 / width)
-    for T, Z in MARTIN_MOYCE:
-        assert abs(np.interp(T / scale, front[:, 0], front[:, 1]) / width - Z) <= 0.15
+    assert summary["metrics"]["martin_moyce_points"] == 10
+    assert summary["metrics"]["front_deviation_martin_moyce"] <= 0.15
+
+
+def test_front_deviation_against_martin_moyce():
+    """The reference comparison itself: their own points give zero, a uniform offset gives the offset."""
+    from engine.observe.references import MARTIN_MOYCE_1952, front_deviation
+    width, gravity = 0.146, 9.81
+    t = MARTIN_MOYCE_1952[:, 0] / math.sqrt(2 * gravity / width)
+    exact = np.column_stack([t, MARTIN_MOYCE_1952[:, 1] * width])
+    assert front_deviation(exact, width, gravity) == (0.0, 10)
+    shifted = exact + [0.0, 0.1 * width]
+    deviation, points = front_deviation(shifted, width, gravity)
+    assert abs(deviation - 0.1) < 1e-12 and points == 10
+    assert front_deviation(exact[:4], width, gravity)[1] == 4
