@@ -20,6 +20,11 @@ from engine.io.results import ResultFile  # noqa: E402
 from engine.runner import run_case  # noqa: E402
 from engine.spec import load_case  # noqa: E402
 
+# numerics variants run at l0 = 4 mm: a looser pressure tolerance, other time-step factors, the other gradient
+VARIANTS = [["numerics.pressure.tolerance=1e-6"], ["numerics.time_step.cfl=0.1"], ["numerics.time_step.cfl=0.4"],
+            ["numerics.gradient=standard"]]
+
+
 def measure(case_file, overrides, workdir):
     case = load_case(case_file, overrides)
     out = Path(workdir) / f"{case.name}-{case.numerics.l0}.h5"

@@ -21,23 +21,8 @@ from engine.kernels.sparse import solve_cg  # noqa: E402
 from engine.scene import build_scene  # noqa: E402
 from engine.simulate import Simulation  # noqa: E402
 from engine.spec import load_case  # noqa: E402
-from engine.terms.pressure import assemble_pressure_system, gather_guess, number_unknowns  # noqa: E402
-from engine.kernels.operators import divergence  # noqa: E402
 
 from ic0 import solve_ic_cg  # noqa: E402  (benchmarks/ is on sys.path when run as a script)
-
-
-def capture_system(sim, dt):
-    """Run one step's predictor part and return the PPE (matrix pieces, rhs, warm guess)."""
-    p, nl = sim.particles, sim.neighbours
-    unknown, count = number_unknowns(sim.in_equation, sim.surface)
-    div = divergence(p.position, nl.period, nl.start, nl.index, p.velocity, unknown >= 0, sim.in_equation,
-                     sim.re_n, sim.n0)
-    solver = sim.numerics.pressure
-    rows, indptr, indices, values, diag, rhs = assemble_pressure_system(
-        p.position, nl.period, nl.start, nl.index, unknown, count, sim.in_equation, sim.density, sim.re_lap,
-        sim.laplacian_coefficient, solver.compressibility / dt ** 2, div, 1.0, sim.n, sim.n0, solver.relaxation, dt)
-    return indptr, indices, values, diag, rhs, gather_guess(rows, p.pressure)
 
 
 def timed(fn, repeats=3):
@@ -64,7 +49,7 @@ def main(l0=0.0028, tolerance=1e-8):
         if sim.steps % 60 != 0:
             continue
         # the state after the step is the next step's warm start; rebuild this step's system to measure it
-        indptr, indices, values, diag, rhs, guess = capture_system(sim, dt)
+        _, indptr, indices, values, diag, rhs, guess = sim.pressure_system(dt)
         n = len(diag)
         A = sp.csr_matrix((values, indices, indptr), shape=(n, n)) + sp.diags(diag)
         b_norm = np.linalg.norm(rhs)

@@ -257,7 +257,8 @@ class Simulation:
         self.timers.lap("viscosity")
         return total
 
-    def _solve_pressure(self, dt):
+    def pressure_system(self, dt):
+        """The PPE of the current state: (rows, indptr, indices, values, diag, rhs, warm-start guess)."""
         p, nl, solver = self.particles, self.neighbours, self.numerics.pressure
         unknown, count = number_unknowns(self.in_equation, self.surface)
         if solver.source == "mixed":
@@ -269,13 +270,17 @@ class Simulation:
         rows, indptr, indices, values, diag, rhs = assemble_pressure_system(
             p.position, nl.period, nl.start, nl.index, unknown, count, self.in_equation, self.density, self.re_lap,
             self.laplacian_coefficient, solver.compressibility / dt ** 2, div, weight, self.n, self.n0, gamma, dt)
-        x = gather_guess(rows, p.pressure)
+        return rows, indptr, indices, values, diag, rhs, gather_guess(rows, p.pressure)
+
+    def _solve_pressure(self, dt):
+        solver = self.numerics.pressure
+        rows, indptr, indices, values, diag, rhs, x = self.pressure_system(dt)
         iterations, residual = solve_cg(indptr, indices, values, diag, rhs, x, solver.tolerance, solver.max_iterations)
         if iterations >= solver.max_iterations and residual > solver.tolerance:
             raise SimulationFailed(f"pressure solver did not converge at t = {self.t:.6g} s: relative residual "
                                    f"{residual:.3g} after {iterations} iterations "
                                    f"(numerics.pressure.tolerance = {solver.tolerance:g})")
-        scatter_pressure(rows, x, p.pressure, solver.negative == "clamp")
+        scatter_pressure(rows, x, self.particles.pressure, solver.negative == "clamp")
         return iterations, residual
 
     def _wrap(self):
