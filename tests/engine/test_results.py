@@ -70,6 +70,7 @@ def test_a_reader_in_another_process_follows_a_file_being_written(tmp_path):
     reader_script = textwrap.dedent(f"""
         import sys, time
         from engine.io.results import ResultFile
+        print("ready", flush=True)
         deadline = time.time() + 300
         while True:
             try:
@@ -87,14 +88,15 @@ def test_a_reader_in_another_process_follows_a_file_being_written(tmp_path):
         sys.exit("timed out")
     """)
     reader = subprocess.Popen([sys.executable, "-c", reader_script], stdout=subprocess.PIPE, text=True)
+    assert reader.stdout.readline().strip() == "ready"      # start writing only once the reader is waiting
     from engine.runner import run_case
     from engine.spec import load_case
-    case = load_case(CASES / "dam_break_2d.yaml", ["numerics.l0=0.008", "numerics.end_time=0.05",
+    case = load_case(CASES / "dam_break_2d.yaml", ["numerics.l0=0.008", "numerics.end_time=0.2",
                                                      "numerics.output_interval=0.01"])
     run_case(case, path)
     out, _ = reader.communicate(timeout=300)
     assert reader.returncode == 0, out
     frames_seen, particles = map(int, out.split())
-    assert 3 <= frames_seen < 6 and particles > 0   # it read the file before the writer's sixth frame
+    assert 3 <= frames_seen < 21 and particles > 0   # it read the file before the writer's last frame
     with h5py.File(path, "r") as f:
         assert f.attrs["status"] == "completed"
