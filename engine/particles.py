@@ -36,12 +36,5 @@ class Particles:
     def count(self):
         return len(self.kind)
 
-    @property
-    def dimension(self):
-        return self.position.shape[1]
-
+    # every per-particle array: renumbering by cell (Simulation.begin_step) reorders all of them together
     PER_PARTICLE = ("position", "velocity", "kind", "wall_normal", "wall_depth", "phase", "ids", "pressure")
-
-    def copy(self):
-        return Particles(self.position.copy(), self.velocity.copy(), self.kind.copy(), self.wall_normal.copy(),
-                         self.wall_depth.copy(), self.phase.copy(), self.ids.copy(), self.pressure.copy())
