@@ -248,10 +248,7 @@ class Simulation:
             x = p.velocity[rows, axis].copy()
             iterations, residual = solve_cg(indptr, indices, values, diag, rhs[axis], x, visc.tolerance,
                                             visc.max_iterations)
-            if iterations >= visc.max_iterations and residual > visc.tolerance:
-                raise SimulationFailed(f"implicit viscosity did not converge at t = {self.t:.6g} s: relative residual "
-                                       f"{residual:.3g} after {iterations} iterations "
-                                       f"(numerics.viscosity.tolerance = {visc.tolerance:g})")
+            self._require_convergence("implicit viscosity", "viscosity", visc, iterations, residual)
             p.velocity[rows, axis] = x
             total += iterations
         self.timers.lap("viscosity")
@@ -276,12 +273,16 @@ class Simulation:
         solver = self.numerics.pressure
         rows, indptr, indices, values, diag, rhs, x = self.pressure_system(dt)
         iterations, residual = solve_cg(indptr, indices, values, diag, rhs, x, solver.tolerance, solver.max_iterations)
-        if iterations >= solver.max_iterations and residual > solver.tolerance:
-            raise SimulationFailed(f"pressure solver did not converge at t = {self.t:.6g} s: relative residual "
-                                   f"{residual:.3g} after {iterations} iterations "
-                                   f"(numerics.pressure.tolerance = {solver.tolerance:g})")
+        self._require_convergence("pressure solver", "pressure", solver, iterations, residual)
         scatter_pressure(rows, x, self.particles.pressure, solver.negative == "clamp")
         return iterations, residual
+
+    def _require_convergence(self, what, field, settings, iterations, residual):
+        """Stop the run when a CG solve used up its iterations without reaching its tolerance."""
+        if iterations >= settings.max_iterations and residual > settings.tolerance:
+            raise SimulationFailed(f"{what} did not converge at t = {self.t:.6g} s: relative residual "
+                                   f"{residual:.3g} after {iterations} iterations "
+                                   f"(numerics.{field}.tolerance = {settings.tolerance:g})")
 
     def _wrap(self):
         """Bring positions on periodic axes back into [0, period)."""

@@ -74,31 +74,30 @@ def _vertical(d, value):
     return v
 
 
-def build_hydrostatic(case):
+def _open_tank(case, tank_size, liquid_size):
+    """A liquid block in the corner of a tank walled on every side but the top; sizes in m, vertical last."""
     n = case.numerics
     d, l0, layers = n.dimension, n.l0, wall_layers(n)
     inner_lower = np.zeros(d)
-    inner_upper = np.array([case.tank_width] * (d - 1) + [case.wall_height])
-    fluid = lattice_block(inner_lower, np.array([case.tank_width] * (d - 1) + [case.liquid_depth]), l0)
+    inner_upper = np.asarray(tank_size, float)
+    fluid = lattice_block(inner_lower, np.asarray(liquid_size, float), l0)
     walled_high = np.array([True] * (d - 1) + [False])
     walls = wall_shell(inner_lower, inner_upper, l0, layers, np.ones(d, bool), walled_high)
     margin = (layers + 2) * l0
+    # splashes may rise a tank height above the walls before they count as lost
     return _assemble(fluid, walls, np.zeros(d), inner_lower - margin,
-                     inner_upper + margin + _vertical(d, case.wall_height), case, _vertical(d, -case.gravity))
+                     inner_upper + margin + _vertical(d, inner_upper[-1]), case, _vertical(d, -case.gravity))
+
+
+def build_hydrostatic(case):
+    horizontal = [case.tank_width] * (case.numerics.dimension - 1)
+    return _open_tank(case, horizontal + [case.wall_height], horizontal + [case.liquid_depth])
 
 
 def build_dam_break(case):
-    n = case.numerics
-    d, l0, layers = n.dimension, n.l0, wall_layers(n)
-    depth = [case.tank_depth] if d == 3 else []
-    inner_lower = np.zeros(d)
-    inner_upper = np.array([case.tank_width] + depth + [case.tank_height])
-    fluid = lattice_block(inner_lower, np.array([case.column_width] + depth + [case.column_height]), l0)
-    walled_high = np.array([True] * (d - 1) + [False])
-    walls = wall_shell(inner_lower, inner_upper, l0, layers, np.ones(d, bool), walled_high)
-    margin = (layers + 2) * l0
-    return _assemble(fluid, walls, np.zeros(d), inner_lower - margin,
-                     inner_upper + margin + _vertical(d, case.tank_height), case, _vertical(d, -case.gravity))
+    depth = [case.tank_depth] if case.numerics.dimension == 3 else []
+    return _open_tank(case, [case.tank_width] + depth + [case.tank_height],
+                      [case.column_width] + depth + [case.column_height])
 
 
 def build_poiseuille(case):
