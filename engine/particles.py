@@ -2,21 +2,22 @@
 
 Kinds are small integers inside the arrays only; the spec and the result file name them
 (``KIND_NAMES``). Wall particles take part in the pressure equation; dummy particles behind them
-only fill the kernel support of the number density (PHYSICS 1, "Walls").
+only fill the kernel support of the number density (PHYSICS 1, "Walls"). Inflow particles are liquid
+that moves at a prescribed velocity: to every term they are a moving wall (engine/terms/inflow.py).
 """
 from dataclasses import dataclass
 
 import numpy as np
 
-FLUID, WALL, DUMMY = 0, 1, 2
-KIND_NAMES = {FLUID: "fluid", WALL: "wall", DUMMY: "dummy"}
+FLUID, WALL, DUMMY, INFLOW = 0, 1, 2, 3
+KIND_NAMES = {FLUID: "fluid", WALL: "wall", DUMMY: "dummy", INFLOW: "inflow"}
 
 
 @dataclass
 class Particles:
     position: np.ndarray            # (N, d) m
     velocity: np.ndarray            # (N, d) m/s
-    kind: np.ndarray                # (N,) int8, FLUID / WALL / DUMMY
+    kind: np.ndarray                # (N,) int8, FLUID / WALL / DUMMY / INFLOW
     wall_normal: np.ndarray         # (N, d) unit normal into the fluid (walls and dummies), else 0
     wall_depth: np.ndarray          # (N,) m, distance behind the wall surface (walls and dummies)
     phase: np.ndarray = None        # (N,) int8 material index, 0 for the first liquid

@@ -23,7 +23,7 @@ from engine.kernels.neighbours import NeighbourList
 from engine.kernels.operators import divergence, gradient
 from engine.kernels.sparse import solve_cg
 from engine.kernels.weight import lattice_reference
-from engine.particles import DUMMY, FLUID, Particles
+from engine.particles import DUMMY, FLUID, INFLOW, Particles
 from engine.terms.collision import collide
 from engine.terms.free_surface import detect_free_surface
 from engine.terms.number_density import density_error, number_density
@@ -92,22 +92,21 @@ class Simulation:
         self.laplacian_coefficient = 2.0 * d / (lam * self.l0 ** 2 * n0_lap)
         n0_visc, lam_visc = lattice_reference(d, self.re_visc / self.l0)[:2]
         self.viscous_coefficient = 2.0 * d / (lam_visc * self.l0 ** 2 * n0_visc)
-        kind = self.particles.kind
-        self.is_fluid = kind == FLUID
-        self.in_equation = kind != DUMMY
-        count = self.particles.count
-        phase = self.particles.phase
-        self.density = scene.material_density[phase]
-        self.viscosity = scene.material_viscosity[phase]
+        self._set_derived(np.arange(self.particles.count))
         self.nu_max = float((scene.material_viscosity / scene.material_density).max())
         self.body = scene.body_acceleration
         self.surface_forces = SurfaceForces(case, scene) if case.has_tension else None
+        self.inflow = scene.inflow
+        tube = scene.tube
+        pair_filter = None if tube is None else \
+            (lambda pos, start, index: tube.filter_pairs(pos, start, index, self.particles.kind))
         self.neighbours = NeighbourList(d, scene.lower, scene.upper, scene.period,
-                                        numerics.largest_radius(case.has_tension), numerics.neighbour_skin * self.l0)
-        self.n = np.zeros(count)
-        self._no_divergence = np.zeros(count)
+                                        numerics.largest_radius(case.has_tension), numerics.neighbour_skin * self.l0,
+                                        pair_filter)
         self._rebuilt = False
-        self.surface = np.zeros(count, dtype=bool)
+        self.next_id = int(self.particles.ids.max()) + 1 if self.particles.count else 0
+        self.observers = ()
+        self.stop_reason = ""
         self.t = 0.0
         self.steps = 0
         self.dt_previous = None
@@ -162,7 +161,52 @@ class Simulation:
         self.timers.lap("neighbours")
         self._good = (p.position.copy(), p.velocity.copy(), p.pressure.copy(), self.t, self.steps)
 
-    PER_PARTICLE = ("density", "viscosity", "is_fluid", "in_equation", "n", "surface")
+    PER_PARTICLE = ("density", "viscosity", "is_fluid", "moves", "in_equation", "n", "surface")
+
+    def _set_derived(self, rows):
+        """(Re)compute the per-particle arrays that follow from kind and phase (all of them, for ``rows`` = all)."""
+        p = self.particles
+        kind, phase = p.kind, p.phase
+        self.is_fluid = kind == FLUID
+        self.moves = self.is_fluid | (kind == INFLOW)
+        self.in_equation = kind != DUMMY
+        self.density = self.scene.material_density[phase]
+        self.viscosity = self.scene.material_viscosity[phase]
+        self.n = np.zeros(p.count) if rows.size == p.count else np.concatenate([self.n, np.zeros(rows.size)])
+        self.surface = np.zeros(p.count, dtype=bool) if rows.size == p.count else \
+            np.concatenate([self.surface, np.zeros(rows.size, dtype=bool)])
+        self._no_divergence = np.zeros(p.count)
+
+    def add_particles(self, position, velocity, kind, phase):
+        """Append particles (inflow); the neighbour list is rebuilt at the next step."""
+        p, count = self.particles, len(position)
+        new = dict(position=position, velocity=velocity, kind=np.full(count, kind, np.int8),
+                   wall_normal=np.zeros_like(position), wall_depth=np.zeros(count),
+                   phase=np.full(count, phase, np.int8), ids=np.arange(self.next_id, self.next_id + count),
+                   pressure=np.zeros(count))
+        self.next_id += count
+        for name in Particles.PER_PARTICLE:
+            setattr(p, name, np.concatenate([getattr(p, name), new[name].astype(getattr(p, name).dtype)]))
+        self._set_derived(np.arange(p.count - count, p.count))
+        self.neighbours.invalidate()
+
+    def remove_particles(self, remove):
+        """Drop the particles where ``remove`` is True (a detached drop that no longer touches anything)."""
+        keep = ~remove
+        for owner, name in [(self.particles, name) for name in Particles.PER_PARTICLE] + \
+                           [(self, name) for name in self.PER_PARTICLE]:
+            setattr(owner, name, getattr(owner, name)[keep])
+        self._no_divergence = np.zeros(self.particles.count)
+        self.neighbours.invalidate()
+
+    def announce(self, event):
+        """Tell every observer of the run about an event (a dict; see engine/observe/detachment.py)."""
+        for obs in self.observers:
+            obs.on_event(self, event)
+
+    def request_stop(self, reason):
+        """End the run after the current step, as completed (for example after the requested drops)."""
+        self.stop_reason = reason
 
     def _renumber(self, order):
         """Particle k becomes old particle ``order[k]`` in every per-particle array. The new arrays are made
@@ -189,7 +233,9 @@ class Simulation:
 
         viscosity_iterations = self._predict(dt)
         fluid = self.is_fluid
-        p.position[fluid] += dt * p.velocity[fluid]
+        p.position[self.moves] += dt * p.velocity[self.moves]
+        if self.inflow is not None:
+            self.inflow.advance(dt)
         self._wrap()
         self.timers.lap("other")
 
@@ -228,6 +274,8 @@ class Simulation:
         health = StepHealth(self.t, dt, iterations, residual, viscosity_iterations, self.max_speed, error_mean,
                             error_max, int(self.surface[fluid].sum()), bool(rebuilt))
         self._check(health)
+        if self.inflow is not None:
+            self.inflow.update(self)
         self.timers.lap("other")
         return health
 
@@ -339,6 +387,7 @@ class Simulation:
         Raises SimulationFailed after telling observers ``on_finish(sim, 'failed', reason)``.
         """
         numerics = self.numerics
+        self.observers = observers
         for obs in observers:
             obs.on_start(self)
         for obs in observers:
@@ -350,6 +399,9 @@ class Simulation:
             while self.t < end * (1 - 1e-12):
                 if stop_requested():
                     status, reason = "interrupted", "stopped on request (Ctrl-C or a cancel)"
+                    break
+                if self.stop_reason:
+                    reason = self.stop_reason
                     break
                 target = min(next_output, end)
                 self.begin_step()
@@ -388,6 +440,9 @@ class Observer:
         pass
 
     def on_frame(self, sim):
+        pass
+
+    def on_event(self, sim, event):
         pass
 
     def on_finish(self, sim, status, reason):

@@ -49,6 +49,17 @@ class ProgressBar(Observer):
         self.stream.write(("\r" + line + "\033[K") if self.interactive else line + "\n")
         self.stream.flush()
 
+    def on_event(self, sim, event):
+        """A line per detached drop, above the bar."""
+        self.drops = getattr(self, "drops", 0) + (event["kind"] == "detachment")
+        what = f"drop {self.drops}" if event["kind"] == "detachment" else "satellite"
+        unit = "m^2 per m of depth" if sim.dimension == 2 else "m^3"
+        line = (f"{what} detached at t = {event['time_s']:.4g} s: volume {event['volume_m3']:.4g} {unit} "
+                f"({event['particles']} particles), equivalent diameter {event['equivalent_diameter_m'] * 1e3:.3g} mm")
+        self.stream.write(("\r\033[K" + line + "\n") if self.interactive else line + "\n")
+        self.stream.flush()
+        self.last_draw = 0.0
+
     def on_finish(self, sim, status, reason):
         if self.interactive:
             self.stream.write("\n")

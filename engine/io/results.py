@@ -128,6 +128,13 @@ class ResultWriter:
         self._flush_health()
         self.file.flush()
 
+    def on_event(self, sim, event):
+        row = np.zeros(1, dtype=EVENT_DTYPE)
+        for name in EVENT_DTYPE.names:
+            row[name] = event[name]
+        _append(self.file["events"], row)
+        self.file.flush()
+
     def on_finish(self, sim, status, reason):
         self._flush_health()
         self.file.close()

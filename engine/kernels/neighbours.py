@@ -140,7 +140,7 @@ def max_displacement(pos, reference, period):
 class NeighbourList:
     """Verlet neighbour list over all particles; call :meth:`refresh` before each use."""
 
-    def __init__(self, dimension, lower, upper, period, cutoff_radius, skin):
+    def __init__(self, dimension, lower, upper, period, cutoff_radius, skin, pair_filter=None):
         self.dimension = dimension
         self.period = np.asarray(period, dtype=np.float64)
         self.periodic = self.period > 0
@@ -161,6 +161,11 @@ class NeighbourList:
         self.index = np.zeros(0, dtype=np.int32)
         self.reference = None
         self.builds = 0
+        self.pair_filter = pair_filter    # callable(pos, start, index) -> (start, index): pairs a thin wall hides
+
+    def invalidate(self):
+        """Force a rebuild at the next refresh (particles were added or removed)."""
+        self.reference = None
 
     def is_stale(self, pos):
         """True when some particle moved more than half the skin since the last build (or none was built)."""
@@ -193,5 +198,7 @@ class NeighbourList:
         self.start = np.zeros(pos.shape[0] + 1, dtype=np.int64)
         np.cumsum(counts, out=self.start[1:])
         self.index = _compact(buffer, self.capacity, counts, self.start)
+        if self.pair_filter is not None:
+            self.start, self.index = self.pair_filter(pos, self.start, self.index)
         self.reference = pos.copy()
         self.builds += 1

@@ -8,11 +8,13 @@
 - poiseuille: ``peak_speed_m_s``, the vertex of the parabola through the three layer-averaged speeds around
   the maximum (the layers sit l0/2 off the centreline), and ``peak_speed_analytic_m_s``, the transient
   plane-Poiseuille solution (PHYSICS 6) at the vertex height and the final time.
+- droplet, sessile_drop: engine/observe/drops.py; catheter_injection: engine/observe/detachment.py.
 """
 import math
 
 import numpy as np
 
+from engine.observe.detachment import DetachmentProbe
 from engine.observe.drops import DropletProbe, SessileDropProbe
 from engine.observe.references import front_deviation
 from engine.simulate import Observer
@@ -117,7 +119,7 @@ class PoiseuilleProbe(Observer):
 
 
 PROBES = {"hydrostatic": HydrostaticProbe, "dam_break": FrontProbe, "poiseuille": PoiseuilleProbe,
-          "droplet": DropletProbe, "sessile_drop": SessileDropProbe}
+          "droplet": DropletProbe, "sessile_drop": SessileDropProbe, "catheter_injection": DetachmentProbe}
 
 
 def probe_for(case):

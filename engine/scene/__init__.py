@@ -12,11 +12,14 @@ never used: the no-slip mirror uses the fluid particle's own.
 """
 import math
 from dataclasses import dataclass
+from typing import Optional
 
 import numpy as np
 
-from engine.particles import DUMMY, FLUID, WALL, Particles
+from engine.particles import DUMMY, FLUID, INFLOW, WALL, Particles
 from engine.spec import wall_layers
+from engine.terms.inflow import InflowZone
+from engine.terms.walls import TubeWall
 
 
 @dataclass
@@ -28,6 +31,9 @@ class Scene:
     material_density: np.ndarray    # (materials,) kg/m^3, by material index
     material_viscosity: np.ndarray  # (materials,) Pa s, by material index
     body_acceleration: np.ndarray   # (d,) m/s^2 on the fluid
+    inflow: Optional[InflowZone] = None     # where liquid enters (catheter scenes)
+    tube: Optional[TubeWall] = None         # a wall thinner than the kernel: no pair interacts through it
+    wall_layers: int = 0                    # layers of the thinnest wall the liquid wets; 0: the usual count
 
 
 def lattice_block(lower, upper, l0):
@@ -60,8 +66,9 @@ def wall_shell(inner_lower, inner_upper, l0, layers, walled_low, walled_high):
     return sites, kind, normal, depth
 
 
-def _assemble(fluid, walls, period, lower, upper, case, body, ambient=None):
-    """Particles of the liquid, the ambient (optional positions) and the walls, with their materials."""
+def _assemble(fluid, walls, period, lower, upper, case, body, ambient=None, inflow_sites=None):
+    """Particles of the liquid, the ambient (optional positions), the liquid's inflow (optional positions)
+    and the walls, with their materials."""
     sites, kinds, normals, depths = walls
     d = fluid.shape[1]
     liquids = [case.liquid]
@@ -69,14 +76,17 @@ def _assemble(fluid, walls, period, lower, upper, case, body, ambient=None):
     if ambient is not None:
         liquids.append(case.ambient)
         blocks.append(ambient)
-    position = np.concatenate(blocks + [sites])
+    inflow_sites = np.zeros((0, d)) if inflow_sites is None else inflow_sites
+    position = np.concatenate(blocks + [inflow_sites, sites])
     fluid_count = sum(len(b) for b in blocks)
     phase = np.concatenate([np.full(len(b), k, np.int8) for k, b in enumerate(blocks)] +
-                           [np.full(len(sites), len(liquids), np.int8)])
+                           [np.zeros(len(inflow_sites), np.int8), np.full(len(sites), len(liquids), np.int8)])
+    fluid_count += len(inflow_sites)
     particles = Particles(
         position=position,
         velocity=np.zeros_like(position),
-        kind=np.concatenate([np.full(fluid_count, FLUID, np.int8), kinds]),
+        kind=np.concatenate([np.full(fluid_count - len(inflow_sites), FLUID, np.int8),
+                             np.full(len(inflow_sites), INFLOW, np.int8), kinds]),
         wall_normal=np.concatenate([np.zeros((fluid_count, d)), normals]),
         wall_depth=np.concatenate([np.zeros(fluid_count), depths]),
         phase=phase,
@@ -206,8 +216,14 @@ def build_sessile_drop(case):
                      _vertical(d, -case.gravity))
 
 
+def build_catheter_injection(case):
+    from engine.scene.catheter import build_catheter
+    return build_catheter(case, _assemble, lattice_block, wall_shell)
+
+
 BUILDERS = {"hydrostatic": build_hydrostatic, "dam_break": build_dam_break, "poiseuille": build_poiseuille,
-            "droplet": build_droplet, "sessile_drop": build_sessile_drop}
+            "droplet": build_droplet, "sessile_drop": build_sessile_drop,
+            "catheter_injection": build_catheter_injection}
 
 
 def build_scene(case) -> Scene:

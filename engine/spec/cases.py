@@ -40,6 +40,10 @@ class CaseBase(BaseModel):
     def estimate_particles(self) -> int:
         raise NotImplementedError
 
+    def ambient_particles(self) -> Optional[Liquid]:
+        """The ambient liquid when the scene holds it as particles, else None."""
+        return getattr(self, "ambient", None)
+
     @model_validator(mode="after")
     def _check_resolution(self):
         l0 = self.numerics.l0
@@ -284,8 +288,160 @@ class SessileDropCase(DropCaseBase):
         return self
 
 
-Case = Annotated[Union[HydrostaticCase, DamBreakCase, PoiseuilleCase, DropletCase, SessileDropCase],
-                 Field(discriminator="kind")]
+class Tube(BaseModel):
+    """The catheter: a straight tube, vertical, its tip at z = 0 and its axis at x = 0 (and y = 0)."""
+    model_config = STRICT
+    inner_diameter: float = quantity(unit="m", description="Inner diameter of the bore", gt=0.0, le=0.05)
+    outer_diameter: float = quantity(unit="m", description="Outer diameter of the tube; kept exact on the lattice "
+                                     "(it sets the perimeter a drop hangs from), the bore is rounded to whole "
+                                     "spacings", gt=0.0, le=0.1)
+    length: float = quantity(unit="m", description="Length of tube modelled above the tip; the inflow zone sits at "
+                             "its top", gt=0.0, le=0.1)
+
+    @model_validator(mode="after")
+    def _wall_has_thickness(self):
+        if self.outer_diameter <= self.inner_diameter:
+            raise ValueError(f"tube.outer_diameter = {self.outer_diameter:g} m must exceed tube.inner_diameter = "
+                             f"{self.inner_diameter:g} m")
+        return self
+
+
+class Injection(BaseModel):
+    """How fast the liquid is pushed through the bore: a mean speed or a flow rate (give exactly one)."""
+    model_config = STRICT
+    mean_speed: Optional[float] = quantity(None, unit="m/s", description="Mean speed of the liquid in the bore, "
+                                           "over the nominal inner diameter", gt=0.0, le=10.0)
+    flow_rate: Optional[float] = quantity(None, unit="m^3/s", description="Volume flow rate (in 2D: m^2/s, per "
+                                          "metre of depth)", gt=0.0, le=1.0e-3)
+    profile: Literal["parabolic", "uniform"] = Field(
+        "parabolic", description="Velocity profile across the bore at the inlet: parabolic (Poiseuille, the "
+        "developed flow of a viscous liquid) or uniform (a plug).")
+
+    @model_validator(mode="after")
+    def _exactly_one(self):
+        if (self.mean_speed is None) == (self.flow_rate is None):
+            raise ValueError("give exactly one of injection.mean_speed (m/s) and injection.flow_rate (m^3/s)")
+        return self
+
+
+class CatheterInjectionCase(CaseBase):
+    """A liquid pushed out of a vertical catheter into an ambient liquid, drop by drop (PHYSICS 5 and 7).
+
+    The ambient is either particles filling an open tank (true two-phase flow) or, with
+    ``reduced_gravity``, only its effect on the drop: buoyancy, g (rho_l - rho_a)/rho_l, and the
+    liquid-ambient tension on the drop's free surface (PHYSICS 2, "Cheaper").
+    """
+    kind: Literal["catheter_injection"] = "catheter_injection"
+    ambient: Liquid = Field(description="The liquid the drops form in (water for the paper's experiment).")
+    ambient_model: Literal["reduced_gravity", "particles"] = Field(
+        "reduced_gravity", description="reduced_gravity: no ambient particles, buoyancy as reduced gravity and the "
+        "liquid-ambient tension on the drop's free surface; particles: the ambient fills an open tank.")
+    interfacial_tension: Optional[float] = quantity(
+        None, unit="N/m", description="Tension between liquid and ambient; default: liquid.surface_energy",
+        gt=0.0, le=1.0)
+    solid: Solid = Field(description="The tube's material.")
+    solid_liquid_energy: float = quantity(unit="N/m", description="Interfacial energy gamma^sl between tube and "
+                                          "liquid", ge=0.0, le=1.0)
+    wettability: Wettability = Field(default_factory=Wettability, description="Wettability model.")
+    tube: Tube = Field(description="The catheter's geometry.")
+    injection: Injection = Field(description="The injection rate.")
+    prefill_volume: float = quantity(0.0, unit="m^3", description="Liquid already out of the tip at t = 0, as a cap "
+                                     "under the tip (in 2D m^2, per metre of depth); the paper starts from the volume "
+                                     "of 1.03 s of injection", ge=0.0, le=1.0e-5)
+    stop_after_drops: Optional[int] = Field(None, description="End the run after this many drops have detached "
+                                            "(numerics.end_time still bounds it).", ge=1, le=1000)
+    drop_min_particles: int = Field(20, description="Detached clusters with fewer particles are satellites: "
+                                    "reported as events, left out of the drop statistics.", ge=1, le=100000)
+    domain_width: float = quantity(unit="m", description="Width of the region around the tube (the ambient's tank "
+                                   "with particles); liquid leaving it sideways stops the run", gt=0.0, le=1.0)
+    depth_below_tip: float = quantity(unit="m", description="Depth of the region below the tip; with "
+                                      "reduced_gravity, a detached drop is removed (already counted) once it has "
+                                      "fallen clear", gt=0.0, le=1.0)
+    ambient_level: Optional[float] = quantity(None, unit="m", description="Height of the ambient's free surface "
+                                              "above the tip, with particles; default half the tube length",
+                                              gt=0.0, le=0.1)
+
+    has_tension: ClassVar[bool] = True
+
+    def tension(self) -> float:
+        """sigma (N/m) of the drop's surface against the ambient."""
+        return self.interfacial_tension if self.interfacial_tension is not None else self.liquid.surface_energy
+
+    def ambient_particles(self) -> Optional[Liquid]:
+        return self.ambient if self.ambient_model == "particles" else None
+
+    def body_acceleration(self) -> float:
+        """Downward acceleration of the liquid (m/s^2): g, reduced by buoyancy without ambient particles."""
+        if self.ambient_model == "particles":
+            return self.gravity
+        return self.gravity * (self.liquid.density - self.ambient.density) / self.liquid.density
+
+    def young_angle_deg(self) -> float:
+        return young_angle_deg(self.solid.surface_energy, self.tension(), self.solid_liquid_energy)
+
+    def bore_area(self) -> float:
+        """Nominal cross-section of the bore (m^2; in 2D its width, m)."""
+        r = 0.5 * self.tube.inner_diameter
+        return math.pi * r * r if self.numerics.dimension == 3 else 2.0 * r
+
+    def flow_rate(self) -> float:
+        """Injected volume per second (m^3/s; in 2D m^2/s per metre of depth)."""
+        if self.injection.flow_rate is not None:
+            return self.injection.flow_rate
+        return self.injection.mean_speed * self.bore_area()
+
+    def inflow_depth(self) -> float:
+        """Height of the inflow zone at the top of the bore (m): a kernel radius, in whole spacings."""
+        l0 = self.numerics.l0
+        return math.ceil(self.numerics.largest_radius(True) / l0) * l0
+
+    def tank_top(self) -> float:
+        return self.ambient_level if self.ambient_level is not None else 0.5 * self.tube.length
+
+    def fluid_extents(self):
+        return {"tube.outer_diameter (the drop hangs from it)": self.tube.outer_diameter}
+
+    def estimate_particles(self):
+        d, l0 = self.numerics.dimension, self.numerics.l0
+        r_out = 0.5 * self.tube.outer_diameter
+        tube = (math.pi * r_out ** 2 if d == 3 else 2 * r_out) * self.tube.length / l0 ** d
+        prefill = self.prefill_volume / l0 ** d
+        if self.ambient_model == "reduced_gravity":
+            return int(tube + 2 * prefill)
+        layers = wall_layers(self.numerics, True)
+        across = self.domain_width / l0 + 2 * layers
+        height = (self.depth_below_tip + self.tank_top()) / l0 + layers
+        return int(across ** (d - 1) * height + tube)
+
+    @model_validator(mode="after")
+    def _catheter_checks(self):
+        l0 = self.numerics.l0
+        problems = []
+        gs, gl, gsl = self.solid.surface_energy, self.tension(), self.solid_liquid_energy
+        if gsl > gs + gl:
+            problems.append(f"solid_liquid_energy = {gsl:g} N/m is above solid.surface_energy + the liquid's "
+                            f"tension = {gs + gl:g} N/m: the adhesional work would be negative")
+        thickness = 0.5 * (self.tube.outer_diameter - self.tube.inner_diameter)
+        if thickness < l0:
+            problems.append(f"the tube wall ({thickness:g} m thick) is thinner than numerics.l0 = {l0:g} m: it would "
+                            f"hold no particle layer; l0 must be <= {thickness:g} m")
+        needed = self.inflow_depth() + 2.0 * self.numerics.largest_radius(True)
+        if self.tube.length < needed:
+            problems.append(f"tube.length = {self.tube.length:g} m is too short: the inflow zone and two kernel radii "
+                            f"of bore below it need at least {needed:.3g} m")
+        if self.domain_width < self.tube.outer_diameter + 4.0 * self.numerics.largest_radius(True):
+            problems.append(f"domain_width = {self.domain_width:g} m must exceed tube.outer_diameter plus four kernel "
+                            f"radii ({self.tube.outer_diameter + 4.0 * self.numerics.largest_radius(True):.3g} m)")
+        if self.ambient_model == "particles" and self.tank_top() >= self.tube.length - self.inflow_depth():
+            problems.append(f"ambient_level = {self.tank_top():g} m must lie below the inflow zone, which starts "
+                            f"{self.tube.length - self.inflow_depth():.3g} m above the tip")
+        if problems:
+            raise ValueError("; ".join(problems))
+        return self
+
+
+Case = Annotated[Union[HydrostaticCase, DamBreakCase, PoiseuilleCase, DropletCase, SessileDropCase,
+                       CatheterInjectionCase], Field(discriminator="kind")]
 
 
 class CaseSpec(RootModel[Case]):
@@ -293,4 +449,4 @@ class CaseSpec(RootModel[Case]):
 
 
 CASE_KINDS = {"hydrostatic": HydrostaticCase, "dam_break": DamBreakCase, "poiseuille": PoiseuilleCase,
-              "droplet": DropletCase, "sessile_drop": SessileDropCase}
+              "droplet": DropletCase, "sessile_drop": SessileDropCase, "catheter_injection": CatheterInjectionCase}

@@ -23,7 +23,8 @@ class SurfaceForces:
         self.l0 = numerics.l0
         self.re = numerics.radius("tension")
         self.sigma = case.tension()
-        self.coefficients = pair_coefficients(case, len(scene.material_density), wall_layers(numerics, True))
+        layers = scene.wall_layers or wall_layers(numerics, True)
+        self.coefficients = pair_coefficients(case, len(scene.material_density), layers)
         liquids = scene.material_density[:-1]
         self.mean_density = float(liquids.mean())
         self.least_viscosity = float(scene.material_viscosity[:-1].min())

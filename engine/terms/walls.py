@@ -6,10 +6,17 @@ wall velocity seen in the viscous sum is extrapolated through the surface, so
 u_i - u_j = beta (u_i - u_wall) with beta = 1 + d_j / d_i. This puts the no-slip plane on the wall
 surface (half a spacing in front of the first wall layer) instead of on the wall particles, which
 the plain MPS Laplacian would do (a 28 % error in the Poiseuille peak speed at re = 3.1).
+
+A catheter's wall is thinner than the kernel radius: :class:`TubeWall` removes the pairs that would
+interact through it.
 """
-from numba import njit
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit, prange
 
 from engine.kernels.neighbours import pair_offset
+from engine.particles import DUMMY, WALL
 
 
 @njit(cache=True, inline="always")
@@ -20,3 +27,99 @@ def mirror_factor(pos, i, j, period, wall_normal, wall_depth, closest_gap):
     if pos.shape[1] == 3:
         gap -= dz * wall_normal[j, 2]
     return 1.0 + wall_depth[j] / max(gap, closest_gap)
+
+
+# ---- thin walls: no pair interacts through the catheter (PHYSICS 1, catheter caveat) ---------------
+
+@dataclass
+class TubeWall:
+    """A vertical tube around the axis x = 0 (and y = 0), from its tip up to ``top``; radii and heights in m.
+
+    The tube is thinner than the kernel radius, so liquid in the bore and liquid on the outer wall would
+    otherwise see each other through it. :meth:`filter_pairs` removes every pair of moving particles whose
+    segment passes through the tube's solid, shrunk by ``margin`` on each face (so that neighbours in a
+    film around the tube, whose chord grazes the staircase surface, still interact), once per
+    neighbour-list build.
+    """
+    inner: float
+    outer: float
+    tip: float
+    top: float
+    layers: int
+    margin: float
+
+    def filter_pairs(self, pos, start, index, kind):
+        return drop_pairs_through_tube(pos, start, index, kind, WALL, DUMMY, self.inner + self.margin,
+                                       self.outer - self.margin, self.tip + self.margin, self.top)
+
+
+@njit(cache=True, inline="always")
+def _quadratic_interval(a, b, c):
+    """The s-interval where a s^2 + b s + c < 0 (a >= 0), as (low, high); empty when low >= high."""
+    if a <= 0.0:
+        if b == 0.0:
+            return (-1e300, 1e300) if c < 0.0 else (0.0, 0.0)
+        root = -c / b
+        return (-1e300, root) if b > 0.0 else (root, 1e300)
+    disc = b * b - 4.0 * a * c
+    if disc <= 0.0:
+        return 0.0, 0.0
+    q = np.sqrt(disc)
+    return (-b - q) / (2.0 * a), (-b + q) / (2.0 * a)
+
+
+@njit(cache=True, inline="always")
+def crosses_tube(pos, i, j, inner, outer, tip, top):
+    """True when the segment from particle i to j passes through the annulus inner < r < outer, tip < z < top."""
+    dim = pos.shape[1]
+    z = dim - 1
+    # r(s)^2 = |h_i + s (h_j - h_i)|^2 over the horizontal axes, s in [0, 1]
+    a = b = c = 0.0
+    for axis in range(z):
+        h = pos[i, axis]
+        dh = pos[j, axis] - h
+        a += dh * dh
+        b += 2.0 * h * dh
+        c += h * h
+    low, high = 0.0, 1.0
+    dz = pos[j, z] - pos[i, z]
+    if dz != 0.0:
+        s_tip, s_top = (tip - pos[i, z]) / dz, (top - pos[i, z]) / dz
+        low, high = max(low, min(s_tip, s_top)), min(high, max(s_tip, s_top))
+    elif not (tip < pos[i, z] < top):
+        return False
+    out_low, out_high = _quadratic_interval(a, b, c - outer * outer)      # inside the outer surface
+    low, high = max(low, out_low), min(high, out_high)
+    if low >= high:
+        return False
+    in_low, in_high = _quadratic_interval(a, b, c - inner * inner)        # inside the bore
+    return in_low >= in_high or low < in_low or in_high < high
+
+
+@njit(cache=True, parallel=True)
+def drop_pairs_through_tube(pos, start, index, kind, wall_kind, dummy_kind, inner, outer, tip, top):
+    """The neighbour list (start, index) without pairs of moving particles that see each other through the tube."""
+    n = start.shape[0] - 1
+    keep = np.ones(index.shape[0], dtype=np.bool_)
+    counts = np.zeros(n, dtype=np.int64)
+    for i in prange(n):
+        c = 0
+        for m in range(start[i], start[i + 1]):
+            j = index[m]
+            moving = kind[i] != wall_kind and kind[i] != dummy_kind and kind[j] != wall_kind and kind[j] != dummy_kind
+            if moving and crosses_tube(pos, i, j, inner, outer, tip, top):
+                keep[m] = False
+            else:
+                c += 1
+        counts[i] = c
+    new_start = np.zeros(n + 1, dtype=np.int64)
+    for i in range(n):
+        new_start[i + 1] = new_start[i] + counts[i]
+    new_index = np.empty(new_start[n], dtype=index.dtype)
+    for i in prange(n):
+        k = new_start[i]
+        for m in range(start[i], start[i + 1]):
+            if keep[m]:
+                new_index[k] = index[m]
+                k += 1
+    return new_start, new_index

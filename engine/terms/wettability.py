@@ -244,7 +244,7 @@ def pair_coefficients(case, material_count, wall_layers):
     d, l0, re = n.dimension, n.l0, n.radius("tension") / n.l0
     sigma = case.tension()
     matrix = np.zeros((material_count, material_count))
-    with_ambient = case.ambient is not None
+    with_ambient = case.ambient_particles() is not None
     if with_ambient:
         matrix[0, 0] = matrix[1, 1] = coefficient(sigma, d, l0, re)
     else:

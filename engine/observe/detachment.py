@@ -1,0 +1,176 @@
+"""Drop detachment in a catheter run (issue 4): connected clusters of the injected liquid and an event each
+time one separates from the liquid attached to the tube.
+
+Two liquid particles are connected when they are closer than ``LINK`` spacings (the lattice's diagonal
+neighbours are 1.41 l0 apart; a neck thinner than that has broken). The cluster holding any liquid above
+the tip's plane is the attached one; any other cluster is a detached drop, reported once, as a
+``detachment`` (at least ``drop_min_particles``) or a ``satellite``. Each event carries the simulated
+time, the volume the particles hold (count x l0^d; in 2D m^2 per metre of depth), the centroid, the
+mean velocity and the equivalent diameter. Events go to every observer as they happen (the result
+file's /events table, the CLI), and to the summary's metrics.
+
+With ``reduced_gravity`` nothing but the drop itself is simulated, so a drop that has fallen a kernel
+radius clear of the attached liquid is removed: it can no longer act on anything.
+"""
+import math
+
+import numpy as np
+from numba import njit
+
+from engine.particles import FLUID
+from engine.simulate import Observer
+
+LINK = 1.5      # l0: particles closer than this belong to one cluster
+
+
+@njit(cache=True)
+def _find(parent, i):
+    while parent[i] != i:
+        parent[i] = parent[parent[i]]
+        i = parent[i]
+    return i
+
+
+@njit(cache=True)
+def label_clusters(pos, start, index, member, link):
+    """Cluster label of every member particle (the smallest index in its cluster), -1 for non-members."""
+    n = member.shape[0]
+    parent = np.arange(n)
+    link2 = link * link
+    for i in range(n):
+        if not member[i]:
+            continue
+        for m in range(start[i], start[i + 1]):
+            j = index[m]
+            if j <= i or not member[j]:
+                continue
+            r2 = 0.0
+            for a in range(pos.shape[1]):
+                dx = pos[j, a] - pos[i, a]
+                r2 += dx * dx
+            if r2 < link2:
+                ri, rj = _find(parent, i), _find(parent, j)
+                if ri != rj:
+                    parent[max(ri, rj)] = min(ri, rj)
+    labels = np.full(n, -1)
+    for i in range(n):
+        if member[i]:
+            labels[i] = _find(parent, i)
+    return labels
+
+
+def equivalent_diameter(volume, dimension):
+    """Diameter of the sphere (circle, in 2D) of the same volume (area)."""
+    return (6.0 * volume / math.pi) ** (1.0 / 3.0) if dimension == 3 else math.sqrt(4.0 * volume / math.pi)
+
+
+class DetachmentProbe(Observer):
+    """Detects drops as they detach; the probe of ``catheter_injection`` cases."""
+
+    def __init__(self, case):
+        self.case = case
+        self.events = []
+        self.counted = np.zeros(0, dtype=np.int64)     # ids of particles already reported as detached
+        self.falling = []                              # ids of detached drops not yet removed
+        self.removed_particles = 0
+
+    def on_start(self, sim):
+        self.liquid_at_start = int(self._liquid(sim).sum())
+
+    def _liquid(self, sim):
+        p = sim.particles
+        return (p.kind == FLUID) & (p.phase == 0)
+
+    def on_step(self, sim, health):
+        nl = sim.neighbours
+        if nl.reference is None or nl.reference.shape != sim.particles.position.shape:
+            return      # particles were just added: the list is rebuilt at the next step
+        p = sim.particles
+        liquid = self._liquid(sim)
+        labels = label_clusters(p.position, nl.start, nl.index, liquid, LINK * sim.l0)
+        attached = np.unique(labels[liquid & (p.position[:, -1] > 0.0)])
+        for label in np.unique(labels[liquid]):
+            if label in attached:
+                continue
+            rows = np.nonzero(labels == label)[0]
+            ids = p.ids[rows]
+            if np.isin(ids, self.counted).any():
+                continue
+            self._report(sim, rows)
+        if self.case.ambient_model == "reduced_gravity":
+            self._remove_fallen(sim, labels, attached)
+
+    def _report(self, sim, rows):
+        p, d = sim.particles, sim.dimension
+        volume = len(rows) * sim.l0 ** d
+        kind = "detachment" if len(rows) >= self.case.drop_min_particles else "satellite"
+        position, velocity = np.zeros(3), np.zeros(3)
+        position[:d] = p.position[rows].mean(axis=0)
+        velocity[:d] = p.velocity[rows].mean(axis=0)
+        event = {"time_s": float(sim.t), "kind": kind, "volume_m3": float(volume), "particles": int(len(rows)),
+                 "position_m": position.tolist(), "velocity_m_s": velocity.tolist(),
+                 "equivalent_diameter_m": equivalent_diameter(volume, d)}
+        self.events.append(event)
+        ids = p.ids[rows]
+        self.counted = np.union1d(self.counted, ids)
+        self.falling.append(ids)
+        sim.announce(event)
+        wanted = self.case.stop_after_drops
+        if wanted is not None and sum(e["kind"] == "detachment" for e in self.events) >= wanted:
+            sim.request_stop(f"{wanted} drops detached (stop_after_drops)")
+
+    def _remove_fallen(self, sim, labels, attached):
+        """Remove detached drops that are a kernel radius (plus the skin) below all attached liquid."""
+        if not self.falling:
+            return
+        p = sim.particles
+        attached_rows = np.isin(labels, attached) & (labels >= 0)
+        lowest = p.position[attached_rows, -1].min() if attached_rows.any() else math.inf
+        clearance = sim.neighbours.cutoff
+        floor = sim.scene.lower[-1] + clearance
+        remove = np.zeros(p.count, dtype=bool)
+        still = []
+        for ids in self.falling:
+            rows = np.isin(p.ids, ids)
+            if not rows.any():
+                continue
+            top = p.position[rows, -1].max()
+            if top < lowest - clearance or p.position[rows, -1].min() < floor:
+                remove |= rows
+            else:
+                still.append(ids)
+        self.falling = still
+        if remove.any():
+            self.removed_particles += int(remove.sum())
+            sim.remove_particles(remove)
+
+    def metrics(self, sim):
+        case, d = self.case, sim.dimension
+        inflow = sim.inflow
+        flow_rate = inflow.flow_rate
+        offset = case.prefill_volume / flow_rate
+        drops = []
+        previous = -offset
+        for event in self.events:
+            if event["kind"] != "detachment":
+                continue
+            drops.append({**event, "injection_time_s": event["time_s"] + offset,
+                          "interval_s": event["time_s"] - previous})
+            previous = event["time_s"]
+        present = int(self._liquid(sim).sum())
+        particle_volume = sim.l0 ** d
+        injected = self.liquid_at_start * particle_volume + flow_rate * sim.t
+        held = (present + self.removed_particles) * particle_volume
+        volumes = [drop["volume_m3"] for drop in drops]
+        intervals = [drop["interval_s"] for drop in drops]
+        return {
+            "drops": drops,
+            "satellites": sum(e["kind"] == "satellite" for e in self.events),
+            "mean_drop_volume_m3": float(np.mean(volumes)) if volumes else None,
+            "mean_drop_interval_s": float(np.mean(intervals)) if intervals else None,
+            "flow_rate_m3_s": flow_rate,
+            "injected_volume_m3": injected,
+            "mass_balance_error_rel": held / injected - 1.0 if injected > 0 else 0.0,
+            "young_angle_deg": case.young_angle_deg(),
+            "time_offset_s": offset,
+        }

@@ -1,0 +1,119 @@
+"""The catheter's parts (issue 4): the thin-wall pair filter, the inflow's flow rate, cluster labelling, the spec."""
+import math
+
+import numpy as np
+import pytest
+
+from engine.kernels.neighbours import NeighbourList
+from engine.observe.detachment import equivalent_diameter, label_clusters
+from engine.particles import FLUID, INFLOW, WALL
+from engine.scene import build_scene
+from engine.scene.catheter import tube_radii
+from engine.simulate import Simulation
+from engine.spec import SpecError, load_case
+from engine.terms.walls import crosses_tube, drop_pairs_through_tube
+from tests.conftest import CASES
+
+L0 = 1e-4
+INNER, OUTER, TOP = 2 * L0, 5 * L0, 20 * L0
+
+
+def _crosses(a, b):
+    return crosses_tube(np.array([a, b], dtype=float), 0, 1, INNER, OUTER, 0.0, TOP)
+
+
+@pytest.mark.parametrize("dimension", [2, 3])
+def test_a_segment_through_the_wall_is_blocked_and_others_are_not(dimension):
+    def point(x, z):
+        return [x, z] if dimension == 2 else [x, 0.0, z]
+    # bore to the outside, through the wall: blocked
+    assert _crosses(point(1.5 * L0, 5 * L0), point(5.5 * L0, 5 * L0))
+    assert _crosses(point(-1.5 * L0, 5 * L0), point(-5.5 * L0, 6 * L0))
+    # within the bore, within the outside, and around the tip below it: free
+    assert not _crosses(point(-1.5 * L0, 5 * L0), point(1.5 * L0, 6 * L0))
+    assert not _crosses(point(5.5 * L0, 5 * L0), point(6.5 * L0, 8 * L0))
+    assert not _crosses(point(1.5 * L0, -0.5 * L0), point(5.5 * L0, -0.5 * L0))
+    # from the bore down past the tip to the outside: the segment crosses r = 5 l0 below the tip, but r = 2 l0
+    # above it, so it passes through the solid and is blocked
+    assert _crosses(point(1.5 * L0, 2 * L0), point(5.5 * L0, -1.5 * L0))
+
+
+def test_a_chord_around_the_outer_wall_is_free_in_3d_with_the_margin():
+    """Two particles of a film 0.2 l0 outside the tube (staircase sites stray that close), 3 l0 apart: their
+    chord dips inside the outer surface, but not into the solid shrunk by the filter's margin."""
+    radius = OUTER + 0.2 * L0
+    half_angle = math.asin(1.5 * L0 / radius)
+    a = [radius * math.cos(half_angle), radius * math.sin(half_angle), 5 * L0]
+    b = [radius * math.cos(half_angle), -radius * math.sin(half_angle), 5 * L0]
+    pos = np.array([a, b])
+    assert crosses_tube(pos, 0, 1, INNER, OUTER, 0.0, TOP)
+    assert not crosses_tube(pos, 0, 1, INNER + 0.5 * L0, OUTER - 0.5 * L0, 0.5 * L0, TOP)
+
+
+def test_the_filter_keeps_pairs_with_walls_and_drops_pairs_through_them():
+    pos = np.array([[1.5 * L0, 5 * L0], [5.5 * L0, 5 * L0], [3.5 * L0, 5 * L0], [0.5 * L0, 5 * L0]])
+    kind = np.array([FLUID, FLUID, WALL, INFLOW], dtype=np.int8)
+    nl = NeighbourList(2, [-1e-3, -1e-3], [1e-3, 2e-3], [0.0, 0.0], 4.2 * L0, 0.1 * L0)
+    nl.build(pos)
+    start, index = drop_pairs_through_tube(pos, nl.start, nl.index, kind, WALL, 2, INNER, OUTER, 0.0, TOP)
+    neighbours = {i: set(index[start[i]:start[i + 1]]) for i in range(4)}
+    assert neighbours[0] == {2, 3} and neighbours[1] == {2} and neighbours[2] == {0, 1, 3}
+
+
+def test_clusters_are_labelled_by_connection():
+    pos = np.array([[0.0, 0.0], [1.2, 0.0], [2.4, 0.0], [10.0, 0.0], [11.0, 0.0], [20.0, 0.0]]) * L0
+    nl = NeighbourList(2, [-L0, -L0], [25 * L0, L0], [0.0, 0.0], 3.0 * L0, 0.1 * L0)
+    nl.build(pos)
+    member = np.array([True, True, True, True, True, False])
+    labels = label_clusters(pos, nl.start, nl.index, member, 1.5 * L0)
+    assert labels[0] == labels[1] == labels[2] and labels[3] == labels[4] and labels[0] != labels[3]
+    assert labels[5] == -1
+    assert equivalent_diameter(math.pi / 6, 3) == pytest.approx(1.0)
+    assert equivalent_diameter(math.pi / 4, 2) == pytest.approx(1.0)
+
+
+@pytest.mark.parametrize("case_file", ["catheter_preview_2d.yaml", "catheter_paper_3d.yaml"])
+def test_the_tube_keeps_its_outer_diameter_and_the_inflow_carries_q_exactly(case_file):
+    case = load_case(CASES / case_file)
+    inner, outer, layers = tube_radii(case)
+    assert 2 * outer == pytest.approx(case.tube.outer_diameter)
+    scene = build_scene(case)
+    inflow = scene.inflow
+    carried = inflow.speed.sum() * case.numerics.l0 ** (case.numerics.dimension - 1)
+    assert carried == pytest.approx(case.flow_rate(), rel=1e-12)
+    assert (inflow.speed > 0).all()
+    p = scene.particles
+    moving = p.kind == INFLOW
+    assert moving.any() and np.allclose(p.velocity[moving, -1] < 0, True)
+
+
+def test_inflow_turns_into_liquid_at_the_rate_q():
+    """Kinematics only: advance the inflow for 0.2 s; the liquid that entered is Q t within one layer."""
+    case = load_case(CASES / "catheter_preview_2d.yaml")
+    sim = Simulation(case, build_scene(case))
+    inflow, p = sim.inflow, sim.particles
+    dt, t = 1e-3, 0.0
+    for _ in range(200):
+        moving = sim.moves & ~sim.is_fluid
+        p.position[moving] += dt * p.velocity[moving]
+        inflow.advance(dt)
+        inflow.update(sim)
+        t += dt
+    expected = case.flow_rate() * t / case.numerics.l0 ** 2
+    assert abs(inflow.entered - expected) <= len(inflow.columns)
+    assert (p.kind == INFLOW).sum() > 0 and p.count == len(p.ids) == len(np.unique(p.ids))
+
+
+def test_catheter_spec_refuses_what_cannot_work():
+    with pytest.raises(SpecError) as error:
+        load_case(CASES / "catheter_preview_2d.yaml", ["injection.flow_rate=1e-9"])
+    assert "exactly one of injection.mean_speed" in str(error.value)
+    with pytest.raises(SpecError) as error:
+        load_case(CASES / "catheter_preview_2d.yaml", ["tube.outer_diameter=0.4e-3"])
+    assert "tube.outer_diameter" in str(error.value)
+    with pytest.raises(SpecError) as error:
+        load_case(CASES / "catheter_preview_2d.yaml", ["tube.length=5e-4"])
+    assert "tube.length" in str(error.value)
+    case = load_case(CASES / "catheter_preview_2d.yaml")
+    assert case.body_acceleration() == pytest.approx(9.81 * 180 / 1180)
+    assert case.young_angle_deg() == pytest.approx(26.08, abs=0.01)
