@@ -98,6 +98,10 @@ class Simulation:
         self.surface_forces = SurfaceForces(case, scene) if case.has_tension else None
         self.inflow = scene.inflow
         tube = scene.tube
+        # A wall thinner than the kernel (the catheter) has liquid on one side and nothing, or other liquid, on
+        # the other: its particles are never a free surface and carry no density source, so a dry side neither
+        # pins P = 0 beside the bore nor sucks liquid through the wall; their pressure follows their neighbours.
+        self.thin_walls = tube is not None
         pair_filter = None if tube is None else \
             (lambda pos, start, index: tube.filter_pairs(pos, start, index, self.particles.kind))
         self.neighbours = NeighbourList(d, scene.lower, scene.upper, scene.period,
@@ -132,6 +136,8 @@ class Simulation:
             limits.append(self.surface_forces.capillary_dt(policy.capillary, policy.viscous_capillary))
         dt = min(limits)
         if self.dt_previous is None:
+            if self.surface_forces is not None:     # no viscous relief before the flow has started
+                dt = min(dt, self.surface_forces.capillary_dt(policy.capillary, 0.0))
             dt = min(dt, policy.initial) if policy.initial else dt
         else:
             dt = min(dt, policy.growth * self.dt_previous)
@@ -170,6 +176,9 @@ class Simulation:
         self.is_fluid = kind == FLUID
         self.moves = self.is_fluid | (kind == INFLOW)
         self.in_equation = kind != DUMMY
+        if self.scene.inflow is not None:
+            inflow = kind == INFLOW
+            self.in_equation[inflow] = p.position[inflow, -1] < self.scene.inflow.seal
         self.density = self.scene.material_density[phase]
         self.viscosity = self.scene.material_viscosity[phase]
         self.n = np.zeros(p.count) if rows.size == p.count else np.concatenate([self.n, np.zeros(rows.size)])
@@ -247,7 +256,8 @@ class Simulation:
                     collision.distance * self.l0, collision.restitution, dt)
         self.n = number_density(p.position, nl.period, nl.start, nl.index, self.re_n)
         fs = numerics.free_surface
-        self.surface = detect_free_surface(p.position, nl.period, nl.start, nl.index, self.n, self.in_equation,
+        candidates = self.in_equation & self.moves if self.thin_walls else self.in_equation
+        self.surface = detect_free_surface(p.position, nl.period, nl.start, nl.index, self.n, candidates,
                                            self.n0, fs.beta, self.re_n,
                                            fs.test == "number_density_and_distribution",
                                            fs.distribution_threshold * self.l0)
@@ -332,7 +342,8 @@ class Simulation:
             div, weight, gamma = self._no_divergence, 0.0, solver.density_relaxation
         rows, indptr, indices, values, diag, rhs = assemble_pressure_system(
             p.position, nl.period, nl.start, nl.index, unknown, count, self.in_equation, self.density, self.re_lap,
-            self.laplacian_coefficient, solver.compressibility / dt ** 2, div, weight, self.n, self.n0, gamma, dt)
+            self.laplacian_coefficient, solver.compressibility / dt ** 2, div, weight,
+            np.where(self.moves, self.n, self.n0) if self.thin_walls else self.n, self.n0, gamma, dt)
         return rows, indptr, indices, values, diag, rhs, gather_guess(rows, p.pressure)
 
     def _solve_pressure(self, dt):

@@ -21,8 +21,8 @@ def tube_radii(case):
     """(inner, outer) radii of the tube on the lattice, m, and the wall's thickness in layers."""
     l0 = case.numerics.l0
     outer = max(1, round(case.tube.outer_diameter / l0)) * 0.5 * l0
-    layers = max(1, math.floor((case.tube.outer_diameter - case.tube.inner_diameter) / (2 * l0) + 0.5))
-    layers = min(layers, max(1, math.floor(outer / l0 - 1.0)))     # at least one bore column each side
+    layers = max(1, math.floor((case.tube.outer_diameter - case.tube.inner_diameter) / (2 * l0) + 0.5 + 1e-3))
+    layers = min(layers, max(1, math.floor(outer / l0 - 1.0 + 1e-3)))     # at least one bore column each side
     return outer - layers * l0, outer, layers
 
 
@@ -71,15 +71,24 @@ def _tube_wall(case, inner, outer, heights):
     return sites, kind, normal, depth
 
 
-def prefill_cap(case):
-    """Lattice sites of the pre-filled cap under the tip: a half disc (hemisphere) of ``prefill_volume``."""
+def prefill_cap(case, outer):
+    """Lattice sites of the pre-filled drop under the tip, of ``prefill_volume``: a sphere (disc in 2D) hanging
+    from the outer rim, which it meets in the tip's plane; a volume too small for that is a half sphere
+    (half disc) centred on the tip."""
     l0, d, volume = case.numerics.l0, case.numerics.dimension, case.prefill_volume
     if volume <= 0.0:
         return np.zeros((0, d))
-    radius = math.sqrt(2.0 * volume / math.pi) if d == 2 else (3.0 * volume / (2.0 * math.pi)) ** (1.0 / 3.0)
-    heights = -(np.arange(math.ceil(radius / l0) + 1) + 0.5) * l0
+    radius = math.sqrt(volume / math.pi) if d == 2 else (3.0 * volume / (4.0 * math.pi)) ** (1.0 / 3.0)
+    if radius > outer:
+        centre = -math.sqrt(radius ** 2 - outer ** 2)
+    else:
+        radius = math.sqrt(2.0 * volume / math.pi) if d == 2 else (3.0 * volume / (2.0 * math.pi)) ** (1.0 / 3.0)
+        centre = 0.0
+    heights = -(np.arange(math.ceil((radius - centre) / l0) + 1) + 0.5) * l0
     sites = _column_sites(_horizontal_sites(case, radius + l0), heights)
-    return sites[(sites ** 2).sum(axis=1) <= radius ** 2]
+    offset = sites.copy()
+    offset[:, -1] -= centre
+    return sites[(offset ** 2).sum(axis=1) <= radius ** 2]
 
 
 def _tank_extent(case):
@@ -119,7 +128,7 @@ def build_catheter(case, assemble, lattice_block, wall_shell):
     columns = columns[np.sqrt((columns ** 2).sum(axis=1)) < inner]
     bore = _column_sites(columns, heights)
     inlet = length - case.inflow_depth()
-    cap = prefill_cap(case)
+    cap = prefill_cap(case, outer)
     fluid = np.concatenate([bore[bore[:, -1] < inlet], cap])
     inflow_sites = bore[bore[:, -1] > inlet]
     half_width, depth = _tank_extent(case)
@@ -140,7 +149,8 @@ def build_catheter(case, assemble, lattice_block, wall_shell):
     down[-1] = -case.body_acceleration()
     scene = assemble(fluid, walls, np.zeros(d), lower, upper, case, down, ambient=ambient, inflow_sites=inflow_sites)
     scene.inflow = InflowZone(columns=columns, speed=_column_speeds(case, columns, inner), inlet=inlet,
-                              top=length - 0.5 * l0, l0=l0, flow_rate=case.flow_rate())
+                              seal=inlet + 0.5 * case.inflow_depth(), top=length - 0.5 * l0, l0=l0,
+                              flow_rate=case.flow_rate())
     p = scene.particles
     entering = p.kind == INFLOW
     p.velocity[entering] = scene.inflow.velocities(p.position[entering])

@@ -347,7 +347,7 @@ class CatheterInjectionCase(CaseBase):
     injection: Injection = Field(description="The injection rate.")
     prefill_volume: float = quantity(0.0, unit="m^3", description="Liquid already out of the tip at t = 0, as a cap "
                                      "under the tip (in 2D m^2, per metre of depth); the paper starts from the volume "
-                                     "of 1.03 s of injection", ge=0.0, le=1.0e-5)
+                                     "of 1.03 s of injection", ge=0.0, le=1.0e-4)
     stop_after_drops: Optional[int] = Field(None, description="End the run after this many drops have detached "
                                             "(numerics.end_time still bounds it).", ge=1, le=1000)
     drop_min_particles: int = Field(20, description="Detached clusters with fewer particles are satellites: "
@@ -391,15 +391,31 @@ class CatheterInjectionCase(CaseBase):
         return self.injection.mean_speed * self.bore_area()
 
     def inflow_depth(self) -> float:
-        """Height of the inflow zone at the top of the bore (m): a kernel radius, in whole spacings."""
+        """Height of the inflow zone at the top of the bore (m): two kernel radii, in whole spacings (the
+        upper half seals the lower one, engine/terms/inflow.py)."""
         l0 = self.numerics.l0
-        return math.ceil(self.numerics.largest_radius(True) / l0) * l0
+        return 2 * math.ceil(self.numerics.largest_radius(True) / l0) * l0
 
     def tank_top(self) -> float:
         return self.ambient_level if self.ambient_level is not None else 0.5 * self.tube.length
 
+    def tate_volume(self) -> float:
+        """Ideal Tate volume (m^3; in 2D m^2 per metre of depth) of a drop hanging from the outer rim (PHYSICS 6):
+        2 pi r_out sigma/(drho g) in 3D, 2 sigma/(drho g) in 2D. A reference, not a prediction."""
+        weight = abs(self.liquid.density - self.ambient.density) * self.gravity
+        if weight == 0.0:
+            return math.inf
+        if self.numerics.dimension == 2:
+            return 2.0 * self.tension() / weight
+        return math.pi * self.tube.outer_diameter * self.tension() / weight
+
     def fluid_extents(self):
-        return {"tube.outer_diameter (the drop hangs from it)": self.tube.outer_diameter}
+        volume = self.tate_volume()
+        if not math.isfinite(volume):
+            return {"tube.outer_diameter": self.tube.outer_diameter}
+        d = self.numerics.dimension
+        diameter = (6.0 * volume / math.pi) ** (1.0 / 3.0) if d == 3 else math.sqrt(4.0 * volume / math.pi)
+        return {"the drop's size (diameter of Tate's volume)": diameter}
 
     def estimate_particles(self):
         d, l0 = self.numerics.dimension, self.numerics.l0

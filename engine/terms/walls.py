@@ -21,11 +21,18 @@ from engine.particles import DUMMY, WALL
 
 @njit(cache=True, inline="always")
 def mirror_factor(pos, i, j, period, wall_normal, wall_depth, closest_gap):
-    """beta = 1 + d_j / max(d_i, closest_gap) for fluid i and wall or dummy particle j."""
+    """beta = 1 + d_j / max(d_i, closest_gap) for fluid i and wall or dummy particle j.
+
+    A fluid particle behind the plane of j's surface (d_i <= 0) faces another surface of the wall: only a thin
+    wall (the catheter, whose far face's particles are in reach) has such pairs, and they enter unmirrored
+    (beta = 1), as plain MPS walls do; mirroring them through the wrong face would multiply the friction.
+    """
     dx, dy, dz, _ = pair_offset(pos, i, j, period)
     gap = -(dx * wall_normal[j, 0] + dy * wall_normal[j, 1]) - wall_depth[j]
     if pos.shape[1] == 3:
         gap -= dz * wall_normal[j, 2]
+    if gap <= 0.0:
+        return 1.0
     return 1.0 + wall_depth[j] / max(gap, closest_gap)
 
 

@@ -1,0 +1,122 @@
+"""Catheter benchmark: run time per drop against drop-volume error, over resolution, time-step factor and the
+ambient model (issue 4).
+
+Each run is a shipped catheter case with overrides, stopped after its first drops. The volume error is taken
+against the finest run of the same dimension and against the experiment (1.80e-8 m^3, 3D only; a planar 2D
+drop has no experimental counterpart, docs/catheter.md). Runs are saved one by one, so an interrupted
+benchmark keeps what it measured.
+
+Writes docs/benchmarks/catheter.json and docs/benchmarks/catheter.png.
+Usage: python benchmarks/catheter.py [--only NAME ...] [--list]
+"""
+import argparse
+import json
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from engine.runner import run_case  # noqa: E402
+from engine.spec import load_case  # noqa: E402
+
+EXPERIMENT_VOLUME_M3, EXPERIMENT_INTERVAL_S = 1.80e-8, 10.48
+OUT = ROOT / "docs" / "benchmarks" / "catheter.json"
+
+# name: (case file, overrides)
+RUNS = {
+    "3d-l0-1.67e-4-c2-0.1": ("catheter_preview_3d.yaml", []),
+    "3d-l0-1.67e-4-c2-0.05": ("catheter_preview_3d.yaml", ["numerics.time_step.viscous_capillary=0.05"]),
+    "3d-l0-1.25e-4-c2-0.1": ("catheter_preview_3d.yaml", ["numerics.l0=1.25e-4"]),
+    "2d-l0-1.25e-4-c2-0.1": ("catheter_preview_2d.yaml", ["numerics.l0=1.25e-4"]),
+    "2d-l0-1e-4-c2-0.1": ("catheter_preview_2d.yaml", []),
+}
+
+
+def measure(name, case_file, overrides, workdir):
+    case = load_case(ROOT / "cases" / case_file, overrides)
+    started = time.perf_counter()
+    outcome = run_case(case, Path(workdir) / f"{name}.h5")
+    wall = time.perf_counter() - started
+    summary, metrics = outcome.summary, outcome.summary["metrics"]
+    drops = len(metrics["drops"])
+    return {
+        "name": name, "case": case_file, "overrides": overrides, "status": outcome.status, "reason": outcome.reason,
+        "dim": case.numerics.dimension, "l0": case.numerics.l0, "ambient": case.ambient_model,
+        "viscous_capillary": case.numerics.time_step.viscous_capillary, "particles": summary["particles"],
+        "steps": summary["steps"], "sim_time_s": summary["sim_time_s"], "wall_time_s": wall, "drops": drops,
+        "steps_per_drop": summary["steps"] / drops if drops else None,
+        "wall_time_per_drop_s": wall / drops if drops else None,
+        "mean_drop_volume_m3": metrics["mean_drop_volume_m3"], "mean_drop_interval_s": metrics["mean_drop_interval_s"],
+        "first_drop": metrics["drops"][0] if drops else None,
+        "mass_balance_error_rel": metrics["mass_balance_error_rel"],
+        "ms_per_step": {k: 1e3 * v / max(1, summary["steps"]) for k, v in summary["timing_s"].items()},
+    }
+
+
+def add_errors(runs):
+    """Volume error against the finest completed run of each dimension, and against the experiment (3D)."""
+    for dim in (2, 3):
+        done = [r for r in runs if r["dim"] == dim and r["mean_drop_volume_m3"]]
+        if not done:
+            continue
+        finest = min(done, key=lambda r: (r["l0"], r["viscous_capillary"]))
+        for r in done:
+            r["volume_error_vs_finest"] = r["mean_drop_volume_m3"] / finest["mean_drop_volume_m3"] - 1.0
+            if dim == 3:
+                r["volume_error_vs_experiment"] = r["mean_drop_volume_m3"] / EXPERIMENT_VOLUME_M3 - 1.0
+
+
+def plot(runs, path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
+    for ax, key, title in ((axes[0], "volume_error_vs_finest", "against the finest run"),
+                           (axes[1], "volume_error_vs_experiment", "against the experiment (3D)")):
+        for r in runs:
+            if r.get(key) is None or not r["wall_time_per_drop_s"]:
+                continue
+            ax.scatter(r["wall_time_per_drop_s"], abs(r[key]) * 100, marker="o" if r["dim"] == 3 else "s")
+            ax.annotate(r["name"], (r["wall_time_per_drop_s"], abs(r[key]) * 100), fontsize=7)
+        ax.set_xscale("log")
+        ax.set_xlabel("wall time per drop (s, 2 cores)")
+        ax.set_ylabel("|drop volume error| (%)")
+        ax.set_title(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--only", nargs="*", help="names of the runs to (re)measure; the others are kept")
+    parser.add_argument("--list", action="store_true", help="list the runs and exit")
+    args = parser.parse_args()
+    if args.list:
+        for name, (case_file, overrides) in RUNS.items():
+            print(name, case_file, " ".join(overrides))
+        return
+    previous = json.loads(OUT.read_text())["runs"] if OUT.exists() else []
+    runs = {r["name"]: r for r in previous if r["name"] in RUNS}
+    with tempfile.TemporaryDirectory() as workdir:
+        for name, (case_file, overrides) in RUNS.items():
+            if args.only is not None and name not in args.only:
+                continue
+            print(f"{name}: {case_file} {' '.join(overrides)}", flush=True)
+            runs[name] = measure(name, case_file, overrides, workdir)
+            r = runs[name]
+            print(f"  {r['status']} {r['reason']}: {r['drops']} drops, volume {r['mean_drop_volume_m3']}, "
+                  f"{r['wall_time_s']:.0f} s wall, {r['steps']} steps", flush=True)
+            ordered = [runs[n] for n in RUNS if n in runs]
+            add_errors(ordered)
+            OUT.write_text(json.dumps({"machine": {"cores": 2, "note": "shared 2-core machine"},
+                                       "experiment": {"volume_m3": EXPERIMENT_VOLUME_M3,
+                                                      "interval_s": EXPERIMENT_INTERVAL_S},
+                                       "runs": ordered}, indent=1))
+    plot([runs[n] for n in RUNS if n in runs], OUT.with_suffix(".png"))
+
+
+if __name__ == "__main__":
+    main()
