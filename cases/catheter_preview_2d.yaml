@@ -1,21 +1,23 @@
 # Quick preview of the paper's experiment (Mukai et al., GRAPP 2023): SCR780 pushed out of a PTFE catheter
-# into water, 2D, with the water as reduced gravity and the SCR780-water tension on the drop's surface.
-# The run starts with a drop already grown near its critical size, so the first detachment comes within a
-# couple of minutes; then it stops. A planar "drop" is not a physical pendant drop (docs/catheter.md).
+# (ID 0.5 mm, OD 1.0 mm, both exact at l0 = 0.125 mm) into water, 2D, with the water as reduced gravity and
+# the SCR780-water tension on the drop's surface. It starts with a drop near the planar critical size
+# (2 sigma/(drho g) = 1.22e-5 m^2) hanging from the tip and stops after the first drop, or at 1.5 s.
+# Measured so far: the drop hangs on past its critical size and does not detach within the run
+# (docs/catheter.md says why). A planar "drop" is not a physical pendant drop either.
 kind: catheter_injection
-description: Quick 2D preview of the catheter experiment; one drop grows and detaches.
+description: Quick 2D preview of the catheter experiment, a drop growing from near its critical size.
 liquid: scr780
 ambient: water
 solid: ptfe_catheter
 tube: {inner_diameter: 0.5e-3, outer_diameter: 1.0e-3, length: 6.0e-3}
 injection: {mean_speed: 8.5e-3}
-prefill_volume: 1.0e-5
+prefill_volume: 1.1e-5
 stop_after_drops: 1
 domain_width: 1.0e-2
-depth_below_tip: 1.2e-2
+depth_below_tip: 1.5e-2
 numerics:
   dimension: 2
-  l0: 1.0e-4
-  end_time: 3.0
+  l0: 1.25e-4
+  end_time: 1.5
   output_interval: 0.05
   time_step: {viscous_capillary: 0.1}

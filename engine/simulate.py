@@ -99,8 +99,9 @@ class Simulation:
         self.inflow = scene.inflow
         tube = scene.tube
         # A wall thinner than the kernel (the catheter) has liquid on one side and nothing, or other liquid, on
-        # the other: its particles are never a free surface and carry no density source, so a dry side neither
-        # pins P = 0 beside the bore nor sucks liquid through the wall; their pressure follows their neighbours.
+        # the other: its particles are never a free surface and their density source is only ever positive, so
+        # a dry side neither pins P = 0 beside the bore nor sucks liquid through the wall, while liquid pressed
+        # against a wet side still raises the wall's pressure (which balances the wall's adhesion).
         self.thin_walls = tube is not None
         pair_filter = None if tube is None else \
             (lambda pos, start, index: tube.filter_pairs(pos, start, index, self.particles.kind))
@@ -343,7 +344,8 @@ class Simulation:
         rows, indptr, indices, values, diag, rhs = assemble_pressure_system(
             p.position, nl.period, nl.start, nl.index, unknown, count, self.in_equation, self.density, self.re_lap,
             self.laplacian_coefficient, solver.compressibility / dt ** 2, div, weight,
-            np.where(self.moves, self.n, self.n0) if self.thin_walls else self.n, self.n0, gamma, dt)
+            np.where(self.moves, self.n, np.maximum(self.n, self.n0)) if self.thin_walls else self.n, self.n0, gamma,
+            dt)
         return rows, indptr, indices, values, diag, rhs, gather_guess(rows, p.pressure)
 
     def _solve_pressure(self, dt):

@@ -2,11 +2,11 @@
 time one separates from the liquid attached to the tube.
 
 Two liquid particles are connected when they are closer than ``LINK`` spacings (the lattice's diagonal
-neighbours are 1.41 l0 apart; a neck thinner than that has broken). The cluster holding any liquid above
-the tip's plane is the attached one; any other cluster is a detached drop, reported once, as a
+neighbours are 1.41 l0 apart; a neck thinner than that has broken). A cluster with liquid above the tip's
+plane or touching the tip's face is attached; any other cluster is a detached drop, reported once, as a
 ``detachment`` (at least ``drop_min_particles``) or a ``satellite``. Each event carries the simulated
 time, the volume the particles hold (count x l0^d; in 2D m^2 per metre of depth), the centroid, the
-mean velocity and the equivalent diameter. Events go to every observer as they happen (the result
+mean velocity, the equivalent diameter and the contact angle of the liquid left on the tube's outer wall. Events go to every observer as they happen (the result
 file's /events table, the CLI), and to the summary's metrics.
 
 With ``reduced_gravity`` nothing but the drop itself is simulated, so a drop that has fallen a kernel
@@ -59,6 +59,24 @@ def label_clusters(pos, start, index, member, link):
     return labels
 
 
+def tube_contact_angle_deg(sim, liquid):
+    """Contact angle of the liquid on the tube's outer wall (deg), from the free-surface particles within 4 l0 of
+    the wall and 4 l0 below the highest of them (the contact line): a line rho(z) through them makes the angle
+    atan(-d rho/d z) with the wall. Azimuths are pooled in 3D and both walls in 2D; NaN without a meniscus."""
+    p, l0, tube = sim.particles, sim.l0, sim.scene.tube
+    rho = np.sqrt((p.position[:, :-1] ** 2).sum(axis=1))
+    z = p.position[:, -1]
+    near = liquid & sim.surface & (rho > tube.outer) & (rho < tube.outer + 4.0 * l0) & (z > tube.tip)
+    if near.sum() < 3:
+        return math.nan
+    line = z[near].max()
+    band = near & (z > line - 4.0 * l0)
+    if band.sum() < 3 or np.ptp(z[band]) < l0:
+        return math.nan
+    slope = np.polyfit(z[band], rho[band], 1)[0]
+    return math.degrees(math.atan2(-slope, 1.0)) % 180.0
+
+
 def equivalent_diameter(volume, dimension):
     """Diameter of the sphere (circle, in 2D) of the same volume (area)."""
     return (6.0 * volume / math.pi) ** (1.0 / 3.0) if dimension == 3 else math.sqrt(4.0 * volume / math.pi)
@@ -88,7 +106,7 @@ class DetachmentProbe(Observer):
         p = sim.particles
         liquid = self._liquid(sim)
         labels = label_clusters(p.position, nl.start, nl.index, liquid, LINK * sim.l0)
-        attached = np.unique(labels[liquid & (p.position[:, -1] > 0.0)])
+        attached = np.unique(labels[liquid & self._touching_the_tube(sim)])
         for label in np.unique(labels[liquid]):
             if label in attached:
                 continue
@@ -100,6 +118,13 @@ class DetachmentProbe(Observer):
         if self.case.ambient_model == "reduced_gravity":
             self._remove_fallen(sim, labels, attached)
 
+    def _touching_the_tube(self, sim):
+        """Particles above the tip's plane, or within LINK spacings of the tip's face."""
+        p, tube, reach = sim.particles, sim.scene.tube, LINK * sim.l0
+        z = p.position[:, -1]
+        rho = np.sqrt((p.position[:, :-1] ** 2).sum(axis=1))
+        return (z > tube.tip) | ((z > tube.tip - reach) & (rho < tube.outer + reach))
+
     def _report(self, sim, rows):
         p, d = sim.particles, sim.dimension
         volume = len(rows) * sim.l0 ** d
@@ -109,7 +134,8 @@ class DetachmentProbe(Observer):
         velocity[:d] = p.velocity[rows].mean(axis=0)
         event = {"time_s": float(sim.t), "kind": kind, "volume_m3": float(volume), "particles": int(len(rows)),
                  "position_m": position.tolist(), "velocity_m_s": velocity.tolist(),
-                 "equivalent_diameter_m": equivalent_diameter(volume, d)}
+                 "equivalent_diameter_m": equivalent_diameter(volume, d),
+                 "tube_contact_angle_deg": tube_contact_angle_deg(sim, self._liquid(sim))}
         self.events.append(event)
         ids = p.ids[rows]
         self.counted = np.union1d(self.counted, ids)
@@ -117,7 +143,7 @@ class DetachmentProbe(Observer):
         sim.announce(event)
         wanted = self.case.stop_after_drops
         if wanted is not None and sum(e["kind"] == "detachment" for e in self.events) >= wanted:
-            sim.request_stop(f"{wanted} drops detached (stop_after_drops)")
+            sim.request_stop(f"stopped after {wanted} detached drop{'s' if wanted > 1 else ''} (stop_after_drops)")
 
     def _remove_fallen(self, sim, labels, attached):
         """Remove detached drops that are a kernel radius (plus the skin) below all attached liquid."""
@@ -172,5 +198,7 @@ class DetachmentProbe(Observer):
             "injected_volume_m3": injected,
             "mass_balance_error_rel": held / injected - 1.0 if injected > 0 else 0.0,
             "young_angle_deg": case.young_angle_deg(),
+            "tube_contact_angle_deg": tube_contact_angle_deg(sim, self._liquid(sim)),
+            "tate_volume_m3": case.tate_volume(),
             "time_offset_s": offset,
         }
