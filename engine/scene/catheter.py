@@ -143,7 +143,8 @@ def build_catheter(case, assemble, lattice_block, wall_shell):
         taken = np.isin(_keys(box, l0), _keys(cap, l0)) if len(cap) else np.zeros(len(box), bool)
         ambient = box[~in_tube & ~taken]
         tank_upper = np.array([half_width] * (d - 1) + [length])
-        tank = wall_shell(tank_lower, tank_upper, l0, wall_layers(n, True), np.ones(d, bool), np.zeros(d, bool))
+        sides = np.array([True] * (d - 1) + [False])      # side walls and a floor; open at the top
+        tank = wall_shell(tank_lower, tank_upper, l0, wall_layers(n, True), np.ones(d, bool), sides)
         walls = tuple(np.concatenate([a, b]) for a, b in zip(tube, tank))
     down = np.zeros(d)
     down[-1] = -case.body_acceleration()

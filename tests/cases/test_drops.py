@@ -129,10 +129,19 @@ def _droplet(*overrides):
     return Simulation(case, build_scene(case))
 
 
+def _running_dt(*overrides):
+    """The stable step of a droplet after its first step (the growth limit out of the way)."""
+    sim = _droplet(*overrides)
+    sim.dt_previous = 1.0
+    return sim.stable_dt()
+
+
 def test_capillary_factors_set_the_time_step():
-    assert _droplet("numerics.time_step.capillary=0.125").stable_dt() == \
-        pytest.approx(0.5 * _droplet("numerics.time_step.capillary=0.25").stable_dt())
-    assert _droplet("numerics.time_step.viscous_capillary=10").stable_dt() > _droplet().stable_dt()
+    assert _running_dt("numerics.time_step.capillary=0.125") == \
+        pytest.approx(0.5 * _running_dt("numerics.time_step.capillary=0.25"))
+    assert _running_dt("numerics.time_step.viscous_capillary=10") > _running_dt()
+    # before the flow has started there is no viscous relief: the first step is the inertial limit
+    assert _droplet("numerics.time_step.viscous_capillary=10").stable_dt() == pytest.approx(_droplet().stable_dt())
 
 
 def test_tension_radius_and_disorder_change_the_scene():
