@@ -1,5 +1,5 @@
-"""Catheter benchmark: run time per drop against drop-volume error, over resolution, time-step factor and the
-ambient model (issue 4).
+"""Catheter benchmark: run time per drop against drop-volume error, over resolution and time-step factor
+(issue 4; the ambient-model comparison is still to add).
 
 Each run is a shipped catheter case with overrides, stopped after its first drops. The volume error is taken
 against the finest run of the same dimension and against the experiment (1.80e-8 m^3, 3D only; a planar 2D

@@ -23,7 +23,7 @@ from engine.kernels.neighbours import NeighbourList
 from engine.kernels.operators import divergence, gradient
 from engine.kernels.sparse import solve_cg
 from engine.kernels.weight import lattice_reference
-from engine.particles import DUMMY, FLUID, INFLOW, Particles
+from engine.particles import DUMMY, FLUID, INFLOW, WALL, Particles
 from engine.terms.collision import collide
 from engine.terms.free_surface import detect_free_surface
 from engine.terms.number_density import density_error, number_density
@@ -92,16 +92,16 @@ class Simulation:
         self.laplacian_coefficient = 2.0 * d / (lam * self.l0 ** 2 * n0_lap)
         n0_visc, lam_visc = lattice_reference(d, self.re_visc / self.l0)[:2]
         self.viscous_coefficient = 2.0 * d / (lam_visc * self.l0 ** 2 * n0_visc)
-        self._set_derived(np.arange(self.particles.count))
+        self._set_derived(self.particles.count)
         self.nu_max = float((scene.material_viscosity / scene.material_density).max())
         self.body = scene.body_acceleration
         self.surface_forces = SurfaceForces(case, scene) if case.has_tension else None
         self.inflow = scene.inflow
         tube = scene.tube
         # A wall thinner than the kernel (the catheter) has liquid on one side and nothing, or other liquid, on
-        # the other: its particles are never a free surface and their density source is only ever positive, so
-        # a dry side neither pins P = 0 beside the bore nor sucks liquid through the wall, while liquid pressed
-        # against a wet side still raises the wall's pressure (which balances the wall's adhesion).
+        # the other: its particles (``thin_wall``) are never a free surface and their density source is only
+        # ever positive, so a dry side neither pins P = 0 beside the bore nor sucks liquid through the wall,
+        # while liquid pressed against a wet side still raises the wall's pressure.
         self.thin_walls = tube is not None
         pair_filter = None if tube is None else \
             (lambda pos, start, index: tube.filter_pairs(pos, start, index, self.particles.kind))
@@ -168,23 +168,27 @@ class Simulation:
         self.timers.lap("neighbours")
         self._good = (p.position.copy(), p.velocity.copy(), p.pressure.copy(), self.t, self.steps)
 
-    PER_PARTICLE = ("density", "viscosity", "is_fluid", "moves", "in_equation", "n", "surface")
+    PER_PARTICLE = ("density", "viscosity", "is_fluid", "moves", "in_equation", "thin_wall", "n", "surface")
 
-    def _set_derived(self, rows):
-        """(Re)compute the per-particle arrays that follow from kind and phase (all of them, for ``rows`` = all)."""
-        p = self.particles
+    def _set_derived(self, added):
+        """Recompute the per-particle arrays that follow from kind, phase and position, after ``added`` particles
+        were appended (all of them at the start); n and the surface flags of the new ones start at zero."""
+        p, scene = self.particles, self.scene
         kind, phase = p.kind, p.phase
         self.is_fluid = kind == FLUID
         self.moves = self.is_fluid | (kind == INFLOW)
         self.in_equation = kind != DUMMY
-        if self.scene.inflow is not None:
+        if scene.inflow is not None:
             inflow = kind == INFLOW
-            self.in_equation[inflow] = p.position[inflow, -1] < self.scene.inflow.seal
-        self.density = self.scene.material_density[phase]
-        self.viscosity = self.scene.material_viscosity[phase]
-        self.n = np.zeros(p.count) if rows.size == p.count else np.concatenate([self.n, np.zeros(rows.size)])
-        self.surface = np.zeros(p.count, dtype=bool) if rows.size == p.count else \
-            np.concatenate([self.surface, np.zeros(rows.size, dtype=bool)])
+            self.in_equation[inflow] = p.position[inflow, -1] < scene.inflow.seal
+        self.thin_wall = np.zeros(p.count, dtype=bool) if scene.tube is None else \
+            (kind == WALL) & scene.tube.holds(p.position)
+        self.density = scene.material_density[phase]
+        self.viscosity = scene.material_viscosity[phase]
+        kept = p.count - added
+        self.n = np.concatenate([self.n[:kept], np.zeros(added)]) if kept else np.zeros(p.count)
+        self.surface = np.concatenate([self.surface[:kept], np.zeros(added, dtype=bool)]) if kept else \
+            np.zeros(p.count, dtype=bool)
         self._no_divergence = np.zeros(p.count)
 
     def add_particles(self, position, velocity, kind, phase):
@@ -197,7 +201,7 @@ class Simulation:
         self.next_id += count
         for name in Particles.PER_PARTICLE:
             setattr(p, name, np.concatenate([getattr(p, name), new[name].astype(getattr(p, name).dtype)]))
-        self._set_derived(np.arange(p.count - count, p.count))
+        self._set_derived(count)
         self.neighbours.invalidate()
 
     def remove_particles(self, remove):
@@ -257,7 +261,7 @@ class Simulation:
                     collision.distance * self.l0, collision.restitution, dt)
         self.n = number_density(p.position, nl.period, nl.start, nl.index, self.re_n)
         fs = numerics.free_surface
-        candidates = self.in_equation & self.moves if self.thin_walls else self.in_equation
+        candidates = self.in_equation & ~self.thin_wall if self.thin_walls else self.in_equation
         self.surface = detect_free_surface(p.position, nl.period, nl.start, nl.index, self.n, candidates,
                                            self.n0, fs.beta, self.re_n,
                                            fs.test == "number_density_and_distribution",
@@ -287,6 +291,7 @@ class Simulation:
         self._check(health)
         if self.inflow is not None:
             self.inflow.update(self)
+        self._good = None      # the step is whole (and may have changed the particle count): nothing to undo
         self.timers.lap("other")
         return health
 
@@ -344,8 +349,8 @@ class Simulation:
         rows, indptr, indices, values, diag, rhs = assemble_pressure_system(
             p.position, nl.period, nl.start, nl.index, unknown, count, self.in_equation, self.density, self.re_lap,
             self.laplacian_coefficient, solver.compressibility / dt ** 2, div, weight,
-            np.where(self.moves, self.n, np.maximum(self.n, self.n0)) if self.thin_walls else self.n, self.n0, gamma,
-            dt)
+            np.where(self.thin_wall, np.maximum(self.n, self.n0), self.n) if self.thin_walls else self.n, self.n0,
+            gamma, dt)
         return rows, indptr, indices, values, diag, rhs, gather_guess(rows, p.pressure)
 
     def _solve_pressure(self, dt):
@@ -389,7 +394,10 @@ class Simulation:
                        f"{health.dt:g} s)")
 
     def restore_last_good(self):
-        """Put back the particles and time of the start of the step that failed or was interrupted."""
+        """Put back the particles and time of the start of the step that failed or was interrupted (nothing when
+        no step is under way: the state is whole)."""
+        if self._good is None:
+            return
         p = self.particles
         p.position[:], p.velocity[:], p.pressure[:], self.t, self.steps = self._good
 
@@ -415,6 +423,8 @@ class Simulation:
                     break
                 if self.stop_reason:
                     reason = self.stop_reason
+                    for obs in observers:
+                        obs.on_frame(self)      # the state at the stop, whatever the output interval
                     break
                 target = min(next_output, end)
                 self.begin_step()
@@ -433,8 +443,7 @@ class Simulation:
                 obs.on_finish(self, "failed", failure.reason)
             raise
         except KeyboardInterrupt:
-            if self._good is not None:
-                self.restore_last_good()
+            self.restore_last_good()
             status, reason = "interrupted", "interrupted by the user (Ctrl-C)"
             for obs in observers:
                 obs.on_frame(self)

@@ -26,6 +26,7 @@ class ProgressBar(Observer):
         self.interactive = stream.isatty()
         self.last_draw = 0.0
         self.last_decile = -1
+        self.drops = 0
 
     def on_start(self, sim):
         self.started = time.perf_counter()
@@ -51,7 +52,7 @@ class ProgressBar(Observer):
 
     def on_event(self, sim, event):
         """A line per detached drop, above the bar."""
-        self.drops = getattr(self, "drops", 0) + (event["kind"] == "detachment")
+        self.drops += event["kind"] == "detachment"
         what = f"drop {self.drops}" if event["kind"] == "detachment" else "satellite"
         unit = "m^2 per m of depth" if sim.dimension == 2 else "m^3"
         line = (f"{what} detached at t = {event['time_s']:.4g} s: volume {event['volume_m3']:.4g} {unit} "

@@ -26,8 +26,9 @@ HEALTH_FIELDS = {
     "surface_particles": ("i4", "1", "fluid particles flagged as free surface"),
     "neighbour_rebuilt": ("u1", "1", "1 when the neighbour list was rebuilt during the step"),
 }
-EVENT_DTYPE = np.dtype([("time_s", "f8"), ("kind", "S24"), ("volume_m3", "f8"), ("position_m", "f8", (3,)),
-                        ("velocity_m_s", "f8", (3,)), ("equivalent_diameter_m", "f8")])
+EVENT_DTYPE = np.dtype([("time_s", "f8"), ("kind", "S24"), ("volume_m3", "f8"), ("particles", "i8"),
+                        ("position_m", "f8", (3,)), ("velocity_m_s", "f8", (3,)), ("equivalent_diameter_m", "f8"),
+                        ("tube_contact_angle_deg", "f8")])
 POINT_FIELDS = {"velocity": ("f4", 3), "pressure": ("f4", None), "kind": ("i1", None), "phase": ("i1", None),
                 "id": ("i8", None)}
 STEP_FIELDS = ("Values", "PartOffsets", "NumberOfParts", "PointOffsets", "CellOffsets", "ConnectivityIdOffsets")

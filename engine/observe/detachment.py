@@ -3,14 +3,18 @@ time one separates from the liquid attached to the tube.
 
 Two liquid particles are connected when they are closer than ``LINK`` spacings (the lattice's diagonal
 neighbours are 1.41 l0 apart; a neck thinner than that has broken). A cluster with liquid above the tip's
-plane or touching the tip's face is attached; any other cluster is a detached drop, reported once, as a
-``detachment`` (at least ``drop_min_particles``) or a ``satellite``. Each event carries the simulated
-time, the volume the particles hold (count x l0^d; in 2D m^2 per metre of depth), the centroid, the
-mean velocity, the equivalent diameter and the contact angle of the liquid left on the tube's outer wall. Events go to every observer as they happen (the result
-file's /events table, the CLI), and to the summary's metrics.
+plane or touching the tip's face is attached. Any other cluster that stays apart for ``CONFIRM``
+consecutive steps (a neck that breaks for a step and closes again is not a drop) is reported once, at the
+time it first came apart, as a ``detachment`` (at least ``drop_min_particles``) or a ``satellite``; liquid
+that rejoins the attached liquid (a satellite caught again) may be part of a later drop. Each event
+carries the simulated time, the volume the particles hold (count x l0^d; in 2D m^2 per metre of depth),
+the centroid, the mean velocity, the equivalent diameter and the contact angle of the liquid left on the
+tube's outer wall. Events go to every observer as they happen (the result file's /events table, the
+CLI), and to the summary's metrics.
 
-With ``reduced_gravity`` nothing but the drop itself is simulated, so a drop that has fallen a kernel
-radius clear of the attached liquid is removed: it can no longer act on anything.
+With ``reduced_gravity`` nothing but the drop itself is simulated, so a drop that has fallen a neighbour
+cutoff clear of the attached liquid, or has come within one of the region's floor, is removed: it can no
+longer act on anything (its particles stay in the mass balance).
 """
 import math
 
@@ -21,6 +25,7 @@ from engine.particles import FLUID
 from engine.simulate import Observer
 
 LINK = 1.5      # l0: particles closer than this belong to one cluster
+CONFIRM = 5     # steps a cluster must stay apart before it counts as detached
 
 
 @njit(cache=True)
@@ -90,10 +95,15 @@ class DetachmentProbe(Observer):
         self.events = []
         self.counted = np.zeros(0, dtype=np.int64)     # ids of particles already reported as detached
         self.falling = []                              # ids of detached drops not yet removed
+        self.apart = {}                                # smallest id of a cluster apart -> (steps, first time)
         self.removed_particles = 0
 
     def on_start(self, sim):
-        self.liquid_at_start = int(self._liquid(sim).sum())
+        liquid = self._liquid(sim)
+        self.liquid_at_start = int(liquid.sum())
+        below = liquid & (sim.particles.position[:, -1] < sim.scene.tube.tip)
+        # the pre-filled liquid took this long to inject (its particles, not the nominal prefill_volume)
+        self.time_offset = below.sum() * sim.l0 ** sim.dimension / sim.inflow.flow_rate
 
     def _liquid(self, sim):
         p = sim.particles
@@ -107,6 +117,9 @@ class DetachmentProbe(Observer):
         liquid = self._liquid(sim)
         labels = label_clusters(p.position, nl.start, nl.index, liquid, LINK * sim.l0)
         attached = np.unique(labels[liquid & self._touching_the_tube(sim)])
+        if len(self.counted):
+            self.counted = np.setdiff1d(self.counted, p.ids[np.isin(labels, attached)])
+        apart = {}
         for label in np.unique(labels[liquid]):
             if label in attached:
                 continue
@@ -114,7 +127,13 @@ class DetachmentProbe(Observer):
             ids = p.ids[rows]
             if np.isin(ids, self.counted).any():
                 continue
-            self._report(sim, rows)
+            key = int(ids.min())
+            steps, first = self.apart.get(key, (0, sim.t))
+            if steps + 1 >= CONFIRM:
+                self._report(sim, rows, first)
+            else:
+                apart[key] = (steps + 1, first)
+        self.apart = apart
         if self.case.ambient_model == "reduced_gravity":
             self._remove_fallen(sim, labels, attached)
 
@@ -125,14 +144,14 @@ class DetachmentProbe(Observer):
         rho = np.sqrt((p.position[:, :-1] ** 2).sum(axis=1))
         return (z > tube.tip) | ((z > tube.tip - reach) & (rho < tube.outer + reach))
 
-    def _report(self, sim, rows):
+    def _report(self, sim, rows, time):
         p, d = sim.particles, sim.dimension
         volume = len(rows) * sim.l0 ** d
         kind = "detachment" if len(rows) >= self.case.drop_min_particles else "satellite"
         position, velocity = np.zeros(3), np.zeros(3)
         position[:d] = p.position[rows].mean(axis=0)
         velocity[:d] = p.velocity[rows].mean(axis=0)
-        event = {"time_s": float(sim.t), "kind": kind, "volume_m3": float(volume), "particles": int(len(rows)),
+        event = {"time_s": float(time), "kind": kind, "volume_m3": float(volume), "particles": int(len(rows)),
                  "position_m": position.tolist(), "velocity_m_s": velocity.tolist(),
                  "equivalent_diameter_m": equivalent_diameter(volume, d),
                  "tube_contact_angle_deg": tube_contact_angle_deg(sim, self._liquid(sim))}
@@ -157,7 +176,7 @@ class DetachmentProbe(Observer):
         remove = np.zeros(p.count, dtype=bool)
         still = []
         for ids in self.falling:
-            rows = np.isin(p.ids, ids)
+            rows = np.isin(p.ids, ids) & ~np.isin(labels, attached)
             if not rows.any():
                 continue
             top = p.position[rows, -1].max()
@@ -174,7 +193,7 @@ class DetachmentProbe(Observer):
         case, d = self.case, sim.dimension
         inflow = sim.inflow
         flow_rate = inflow.flow_rate
-        offset = case.prefill_volume / flow_rate
+        offset = self.time_offset
         drops = []
         previous = -offset
         for event in self.events:

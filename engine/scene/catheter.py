@@ -155,7 +155,6 @@ def build_catheter(case, assemble, lattice_block, wall_shell):
     p = scene.particles
     entering = p.kind == INFLOW
     p.velocity[entering] = scene.inflow.velocities(p.position[entering])
-    scene.tube = TubeWall(inner=inner, outer=outer, tip=0.0, top=length, layers=layers,
-                          margin=min(0.5 * l0, 0.25 * (outer - inner)))
+    scene.tube = TubeWall(inner=inner, outer=outer, tip=0.0, top=length, margin=min(0.5 * l0, 0.25 * (outer - inner)))
     scene.wall_layers = layers
     return scene

@@ -292,9 +292,10 @@ class Tube(BaseModel):
     """The catheter: a straight tube, vertical, its tip at z = 0 and its axis at x = 0 (and y = 0)."""
     model_config = STRICT
     inner_diameter: float = quantity(unit="m", description="Inner diameter of the bore", gt=0.0, le=0.05)
-    outer_diameter: float = quantity(unit="m", description="Outer diameter of the tube; kept exact on the lattice "
-                                     "(it sets the perimeter a drop hangs from), the bore is rounded to whole "
-                                     "spacings", gt=0.0, le=0.1)
+    outer_diameter: float = quantity(unit="m", description="Outer diameter of the tube, rounded to whole spacings "
+                                     "on the lattice (exact when it is a whole number of l0: it sets the perimeter "
+                                     "a drop hangs from); the wall gets round(thickness/l0) layers and the bore the "
+                                     "rest", gt=0.0, le=0.1)
     length: float = quantity(unit="m", description="Length of tube modelled above the tip; the inflow zone sits at "
                              "its top", gt=0.0, le=0.1)
 
@@ -345,9 +346,10 @@ class CatheterInjectionCase(CaseBase):
     wettability: Wettability = Field(default_factory=Wettability, description="Wettability model.")
     tube: Tube = Field(description="The catheter's geometry.")
     injection: Injection = Field(description="The injection rate.")
-    prefill_volume: float = quantity(0.0, unit="m^3", description="Liquid already out of the tip at t = 0, as a cap "
-                                     "under the tip (in 2D m^2, per metre of depth); the paper starts from the volume "
-                                     "of 1.03 s of injection", ge=0.0, le=1.0e-4)
+    prefill_volume: float = quantity(0.0, unit="m^3", description="Liquid already out of the tip at t = 0, as a "
+                                     "sphere (disc) hanging from the outer rim, a little less once cut by the tip's "
+                                     "plane (in 2D m^2, per metre of depth); the paper starts from the volume of "
+                                     "1.03 s of injection", ge=0.0, le=1.0e-4)
     stop_after_drops: Optional[int] = Field(None, description="End the run after this many drops have detached "
                                             "(numerics.end_time still bounds it).", ge=1, le=1000)
     drop_min_particles: int = Field(20, description="Detached clusters with fewer particles are satellites: "

@@ -24,7 +24,8 @@ class AdaptiveTimeStep(BaseModel):
     dt_B = sqrt(rho l0^3 / (2 pi sigma)), tau_mu = mu l0 / sigma, c1 = ``capillary`` and
     c2 = ``viscous_capillary``; with c2 = 0 it is c1 dt_B. The default c1 = 0.25 is the largest factor at which
     every free-drop run of benchmarks/stability.py stayed stable (tension x0.1 to x10, disorder up to 0.2 l0;
-    docs/wettability.md)."""
+    docs/wettability.md). The first step of a scene with tension uses c2 = 0: before the flow has started there
+    is no viscous relief (a 3D catheter start at c2 tau_mu blew apart)."""
     model_config = STRICT
     policy: Literal["adaptive"] = "adaptive"
     cfl: float = quantity(0.2, unit="1", description="Courant safety factor on l0/|u|max", gt=0.0, le=1.0)

@@ -50,7 +50,7 @@ class InflowZone:
         self.highest -= self.speed * dt
 
     def update(self, sim):
-        """Turn inflow particles past the inlet into liquid and top up the columns; returns particles added."""
+        """Turn inflow particles past the inlet into liquid and top up the columns."""
         p = sim.particles
         inflow = p.kind == INFLOW
         passed = inflow & (p.position[:, -1] < self.inlet)
@@ -61,7 +61,7 @@ class InflowZone:
         sim.in_equation[inflow] = p.position[inflow, -1] < self.seal
         due = self.highest + self.l0 <= self.top + 1e-9 * self.l0
         if not due.any():
-            return 0
+            return
         added = []
         while due.any():
             self.highest[due] += self.l0
@@ -69,4 +69,3 @@ class InflowZone:
             due = self.highest + self.l0 <= self.top + 1e-9 * self.l0
         sites = np.concatenate(added)
         sim.add_particles(sites, self.velocities(sites), INFLOW, phase=0)
-        return len(sites)

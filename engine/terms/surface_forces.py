@@ -8,7 +8,7 @@ import math
 
 import numpy as np
 
-from engine.particles import FLUID
+from engine.particles import FLUID, INFLOW
 from engine.spec.cases import wall_layers
 from engine.terms.interfacial_tension import potential_acceleration
 from engine.terms.wettability import flat_surface_sums, option_codes, paper_acceleration, pair_coefficients
@@ -56,7 +56,8 @@ class SurfaceForces:
                                           sim.is_fluid, self.coefficients, sim.density, self.l0, self.re,
                                           self.l0 ** self.dimension)
         if self.paper is not None:
-            out += paper_acceleration(p.position, neighbours.period, neighbours.start, neighbours.index, p.kind,
+            liquid_kind = np.where(p.kind == INFLOW, FLUID, p.kind).astype(p.kind.dtype)   # inflow is liquid here
+            out += paper_acceleration(p.position, neighbours.period, neighbours.start, neighbours.index, liquid_kind,
                                       p.phase, FLUID, 0, sim.surface, _padded(p.wall_normal), sim.density, self.l0,
                                       self.re, **self.paper)
         return out

@@ -23,15 +23,16 @@ from engine.particles import DUMMY, WALL
 def mirror_factor(pos, i, j, period, wall_normal, wall_depth, closest_gap):
     """beta = 1 + d_j / max(d_i, closest_gap) for fluid i and wall or dummy particle j.
 
-    A fluid particle behind the plane of j's surface (d_i <= 0) faces another surface of the wall: only a thin
-    wall (the catheter, whose far face's particles are in reach) has such pairs, and they enter unmirrored
-    (beta = 1), as plain MPS walls do; mirroring them through the wrong face would multiply the friction.
+    A fluid particle well behind the plane of j's surface (d_i < -closest_gap) faces another surface of the
+    wall, as with a thin wall (the catheter) whose far face's particles are in reach, or a particle pushed
+    into a wall: such pairs enter unmirrored (beta = 1), as plain MPS walls do; mirroring them through the
+    wrong face would multiply the friction.
     """
     dx, dy, dz, _ = pair_offset(pos, i, j, period)
     gap = -(dx * wall_normal[j, 0] + dy * wall_normal[j, 1]) - wall_depth[j]
     if pos.shape[1] == 3:
         gap -= dz * wall_normal[j, 2]
-    if gap <= 0.0:
+    if gap < -closest_gap:
         return 1.0
     return 1.0 + wall_depth[j] / max(gap, closest_gap)
 
@@ -44,20 +45,24 @@ class TubeWall:
 
     The tube is thinner than the kernel radius, so liquid in the bore and liquid on the outer wall would
     otherwise see each other through it. :meth:`filter_pairs` removes every pair of moving particles whose
-    segment passes through the tube's solid, shrunk by ``margin`` on each face (so that neighbours in a
-    film around the tube, whose chord grazes the staircase surface, still interact), once per
+    segment passes through the tube's solid, shrunk by ``margin`` on the curved faces (so that neighbours
+    in a film around the tube, whose chord grazes the staircase surface, still interact), once per
     neighbour-list build.
     """
     inner: float
     outer: float
     tip: float
     top: float
-    layers: int
     margin: float
 
     def filter_pairs(self, pos, start, index, kind):
         return drop_pairs_through_tube(pos, start, index, kind, WALL, DUMMY, self.inner + self.margin,
-                                       self.outer - self.margin, self.tip + self.margin, self.top)
+                                       self.outer - self.margin, self.tip, self.top)
+
+    def holds(self, pos):
+        """True for positions inside the tube's solid (its own wall particles)."""
+        rho = np.sqrt((pos[:, :-1] ** 2).sum(axis=1))
+        return (rho > self.inner) & (rho < self.outer) & (pos[:, -1] > self.tip) & (pos[:, -1] < self.top)
 
 
 @njit(cache=True, inline="always")

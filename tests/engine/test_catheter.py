@@ -117,3 +117,17 @@ def test_catheter_spec_refuses_what_cannot_work():
     case = load_case(CASES / "catheter_preview_2d.yaml")
     assert case.body_acceleration() == pytest.approx(9.81 * 180 / 1180)
     assert case.young_angle_deg() == pytest.approx(26.08, abs=0.01)
+
+
+def test_the_tubes_filter_blocks_the_lowest_row_through_the_wall():
+    """Bore and outer-film particles of the row at 0.5 l0 above the tip must not see each other either."""
+    from engine.terms.walls import TubeWall
+    tube = TubeWall(inner=INNER, outer=OUTER, tip=0.0, top=TOP, margin=0.5 * L0)
+    pos = np.array([[1.5 * L0, 0.5 * L0], [5.5 * L0, 0.5 * L0], [1.5 * L0, -0.5 * L0], [5.5 * L0, -0.5 * L0]])
+    kind = np.full(4, FLUID, dtype=np.int8)
+    nl = NeighbourList(2, [-1e-3, -1e-3], [1e-3, 2e-3], [0.0, 0.0], 4.5 * L0, 0.1 * L0)
+    nl.build(pos)
+    start, index = tube.filter_pairs(pos, nl.start, nl.index, kind)
+    assert 1 not in set(index[start[0]:start[1]])      # through the wall's lowest row: blocked
+    assert 3 in set(index[start[2]:start[3]])          # below the tip: free
+    assert tube.holds(np.array([[3.5 * L0, 0.5 * L0], [1.5 * L0, 0.5 * L0]])).tolist() == [True, False]
