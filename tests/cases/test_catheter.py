@@ -72,3 +72,23 @@ def test_the_preview_detaches_a_drop(preview):
     drops = summary["metrics"]["drops"]
     assert len(drops) >= 1 and all(d["volume_m3"] > 0 for d in drops)
     assert "drop 1 detached at t = " in process.stderr
+
+
+def test_the_cli_prints_each_drop_beside_the_progress_bar():
+    import io
+
+    from server.cli import ProgressBar
+    stream = io.StringIO()
+    bar = ProgressBar(stream)
+
+    class Run:
+        dimension = 3
+    event = {"kind": "detachment", "time_s": 1.25, "volume_m3": 1.8e-8, "particles": 3888,
+             "equivalent_diameter_m": 3.25e-3}
+    bar.on_event(Run(), event)
+    bar.on_event(Run(), {**event, "kind": "satellite", "particles": 2})
+    bar.on_event(Run(), event)
+    lines = stream.getvalue().splitlines()
+    assert lines[0] == ("drop 1 detached at t = 1.25 s: volume 1.8e-08 m^3 (3888 particles), equivalent "
+                        "diameter 3.25 mm")
+    assert lines[1].startswith("satellite detached") and lines[2].startswith("drop 2 detached")
