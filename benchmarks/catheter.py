@@ -76,12 +76,15 @@ def plot(runs, path):
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
     for ax, key, title in ((axes[0], "volume_error_vs_finest", "against the finest run"),
                            (axes[1], "volume_error_vs_experiment", "against the experiment (3D)")):
-        for r in runs:
-            if r.get(key) is None or not r["wall_time_per_drop_s"]:
-                continue
+        shown = [r for r in runs if r.get(key) is not None and r["wall_time_per_drop_s"]]
+        for r in shown:
             ax.scatter(r["wall_time_per_drop_s"], abs(r[key]) * 100, marker="o" if r["dim"] == 3 else "s")
             ax.annotate(r["name"], (r["wall_time_per_drop_s"], abs(r[key]) * 100), fontsize=7)
-        ax.set_xscale("log")
+        if not shown:
+            ax.text(0.5, 0.5, f"no run has detached a drop yet\n({len(runs)} run(s) measured: "
+                    f"docs/benchmarks/catheter.json)", ha="center", va="center", transform=ax.transAxes)
+        else:
+            ax.set_xscale("log")
         ax.set_xlabel("wall time per drop (s, 2 cores)")
         ax.set_ylabel("|drop volume error| (%)")
         ax.set_title(title)
