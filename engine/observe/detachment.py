@@ -165,7 +165,7 @@ class DetachmentProbe(Observer):
             sim.request_stop(f"stopped after {wanted} detached drop{'s' if wanted > 1 else ''} (stop_after_drops)")
 
     def _remove_fallen(self, sim, labels, attached):
-        """Remove detached drops that are a kernel radius (plus the skin) below all attached liquid."""
+        """Remove detached drops a neighbour cutoff below all attached liquid, or within one of the floor."""
         if not self.falling:
             return
         p = sim.particles
