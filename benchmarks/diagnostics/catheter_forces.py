@@ -2,7 +2,8 @@
 
 Reads one frame of a result file, rebuilds the neighbour list there and sums, over the liquid below the tip
 (the drop) and over all liquid: the wall's adhesion potential, the liquid-liquid potential, the pressure
-gradient and the reduced weight, against the most a contact line can hold (2 pi r_out sigma).
+gradient and the reduced weight, against the most a contact line can hold (2 pi r_out sigma in 3D; in 2D
+2 sigma, per metre of depth, as are all the 2D forces).
 
 Usage: python benchmarks/diagnostics/catheter_forces.py CASE.yaml RESULT.h5 FRAME
 (the case the result was run from, e.g. cases/catheter_coarse_3d.yaml, and a frame index)
@@ -55,7 +56,8 @@ def main(case_path, result_path, frame_index):
           f"{-np.sum(sim.l0 ** d * g[liquid, -1]):+.3e}")
     print(f"  {'reduced weight':26s} drop {-np.sum(mass[drop]) * case.body_acceleration():+.3e}   all liquid "
           f"{-np.sum(mass[liquid]) * case.body_acceleration():+.3e}")
-    print(f"  most a contact line holds, 2 pi r_out sigma: {np.pi * case.tube.outer_diameter * case.tension():.3e}")
+    hold = np.pi * case.tube.outer_diameter * case.tension() if d == 3 else 2.0 * case.tension()
+    print(f"  most the contact line can hold ({'2 pi r_out sigma' if d == 3 else '2 sigma, per m'}): {hold:.3e}")
 
 
 if __name__ == "__main__":
