@@ -206,10 +206,7 @@ class Simulation:
 
     def remove_particles(self, remove):
         """Drop the particles where ``remove`` is True (a detached drop that no longer touches anything)."""
-        keep = ~remove
-        for owner, name in [(self.particles, name) for name in Particles.PER_PARTICLE] + \
-                           [(self, name) for name in self.PER_PARTICLE]:
-            setattr(owner, name, getattr(owner, name)[keep])
+        self._renumber(np.nonzero(~remove)[0])
         self._no_divergence = np.zeros(self.particles.count)
         self.neighbours.invalidate()
 
@@ -223,8 +220,9 @@ class Simulation:
         self.stop_reason = reason
 
     def _renumber(self, order):
-        """Particle k becomes old particle ``order[k]`` in every per-particle array. The new arrays are made
-        first and swapped in together, so a Ctrl-C cannot leave the arrays in different orders."""
+        """Particle k becomes old particle ``order[k]`` in every per-particle array (particles left out of
+        ``order`` are dropped). The new arrays are made first and swapped in together, so a Ctrl-C cannot leave
+        the arrays in different orders."""
         owners = [(self.particles, name) for name in Particles.PER_PARTICLE] + \
                  [(self, name) for name in self.PER_PARTICLE]
         renumbered = [(owner, name, getattr(owner, name)[order]) for owner, name in owners]

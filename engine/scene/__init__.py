@@ -79,16 +79,16 @@ def _assemble(fluid, walls, period, lower, upper, case, body, ambient=None, infl
     inflow_sites = np.zeros((0, d)) if inflow_sites is None else inflow_sites
     position = np.concatenate(blocks + [inflow_sites, sites])
     fluid_count = sum(len(b) for b in blocks)
+    liquid_count = fluid_count + len(inflow_sites)      # particles off the walls
     phase = np.concatenate([np.full(len(b), k, np.int8) for k, b in enumerate(blocks)] +
                            [np.zeros(len(inflow_sites), np.int8), np.full(len(sites), len(liquids), np.int8)])
-    fluid_count += len(inflow_sites)
     particles = Particles(
         position=position,
         velocity=np.zeros_like(position),
-        kind=np.concatenate([np.full(fluid_count - len(inflow_sites), FLUID, np.int8),
-                             np.full(len(inflow_sites), INFLOW, np.int8), kinds]),
-        wall_normal=np.concatenate([np.zeros((fluid_count, d)), normals]),
-        wall_depth=np.concatenate([np.zeros(fluid_count), depths]),
+        kind=np.concatenate([np.full(fluid_count, FLUID, np.int8), np.full(len(inflow_sites), INFLOW, np.int8),
+                             kinds]),
+        wall_normal=np.concatenate([np.zeros((liquid_count, d)), normals]),
+        wall_depth=np.concatenate([np.zeros(liquid_count), depths]),
         phase=phase,
     )
     bounded = liquids[-1]

@@ -20,10 +20,12 @@ class Events(Observer):
         self.seen.append(event)
 
 
-def test_a_drop_clear_of_the_tube_is_reported_once_in_the_file_and_the_metrics(tmp_path):
+@pytest.mark.parametrize("least", [20, 100000])
+def test_a_drop_clear_of_the_tube_is_reported_once_in_the_file_and_the_metrics(tmp_path, least):
     """The detector's contract, on a drop placed 3 l0 below the pre-filled liquid: one event, to every observer
     and to the file, with the drop's particle volume; the run stops after it (stop_after_drops = 1)."""
-    case = load_case(CASES / "catheter_preview_2d.yaml", ["numerics.end_time=0.01", "numerics.output_interval=0.005"])
+    case = load_case(CASES / "catheter_preview_2d.yaml", ["numerics.end_time=0.01", "numerics.output_interval=0.005",
+                                                          f"drop_min_particles={least}"])
     scene = build_scene(case)
     p, l0 = scene.particles, case.numerics.l0
     cap = (p.kind == 0) & (p.position[:, -1] < -0.5 * case.tube.outer_diameter)
@@ -32,7 +34,12 @@ def test_a_drop_clear_of_the_tube_is_reported_once_in_the_file_and_the_metrics(t
     probe, events, out = DetachmentProbe(case), Events(), tmp_path / "clear.h5"
     writer = ResultWriter(out, case, "test", lambda sim, status, reason: {"metrics": probe.metrics(sim)})
     status = sim.run([probe, writer, events])
-    assert status == "completed" and "after 1 detached drop" in sim.stop_reason
+    assert status == "completed"
+    if least > cap.sum():       # fewer particles than drop_min_particles: a satellite, not a drop
+        assert [e["kind"] for e in events.seen] == ["satellite"] and probe.metrics(sim)["drops"] == []
+        assert probe.metrics(sim)["satellites"] == 1 and not sim.stop_reason
+        return
+    assert "after 1 detached drop" in sim.stop_reason
     assert len(events.seen) == 1 and events.seen[0]["kind"] == "detachment"
     assert events.seen[0]["particles"] == int(cap.sum())
     assert events.seen[0]["volume_m3"] == pytest.approx(cap.sum() * l0 ** 2)

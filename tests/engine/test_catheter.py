@@ -131,3 +131,16 @@ def test_the_tubes_filter_blocks_the_lowest_row_through_the_wall():
     assert 1 not in set(index[start[0]:start[1]])      # through the wall's lowest row: blocked
     assert 3 in set(index[start[2]:start[3]])          # below the tip: free
     assert tube.holds(np.array([[3.5 * L0, 0.5 * L0], [1.5 * L0, 0.5 * L0]])).tolist() == [True, False]
+
+
+def test_a_uniform_profile_and_a_flow_rate_carry_the_same_q():
+    mean = load_case(CASES / "catheter_paper_3d.yaml")
+    case = load_case(CASES / "catheter_paper_3d.yaml", ["injection.mean_speed=null",
+                                                        f"injection.flow_rate={mean.flow_rate()}",
+                                                        "injection.profile=uniform"])
+    assert case.flow_rate() == pytest.approx(math.pi * 0.25e-3 ** 2 * 8.5e-3)
+    speed = build_scene(case).inflow.speed
+    assert np.allclose(speed, speed[0])
+    assert speed.sum() * case.numerics.l0 ** 2 == pytest.approx(mean.flow_rate(), rel=1e-12)
+    parabolic = build_scene(mean).inflow.speed
+    assert parabolic.max() > speed[0] > parabolic.min()
