@@ -2,10 +2,11 @@
 import time
 from importlib.metadata import PackageNotFoundError, version
 
+from engine.io import checkpoint
 from engine.io.results import ResultWriter
 from engine.observe import probe_for
 from engine.scene import build_scene
-from engine.simulate import Simulation, SimulationFailed
+from engine.simulate import Observer, Simulation, SimulationFailed
 
 
 def code_version() -> str:
@@ -22,11 +23,28 @@ class RunOutcome:
         self.status, self.reason, self.summary = status, reason, summary
 
 
-def run_case(case, output_path, observers=(), stop_requested=lambda: False) -> RunOutcome:
-    """Simulate ``case`` into ``output_path``; never raises for a numerical failure, reports it."""
+class _RestoreState(Observer):
+    """Gives the probe and the inflow zone their checkpointed state once the probe has started."""
+
+    def __init__(self, keep, saved):
+        self.keep, self.saved = keep, saved
+
+    def on_start(self, sim):
+        checkpoint.restore_objects(self.keep, self.saved)
+
+
+def run_case(case, output_path, observers=(), stop_requested=lambda: False, resume=False) -> RunOutcome:
+    """Simulate ``case`` into ``output_path``; never raises for a numerical failure, reports it.
+
+    With ``resume``, a run whose file holds a checkpoint goes on from it (a file without one starts over).
+    """
+    saved = checkpoint.read(output_path) if resume else None
     scene = build_scene(case)
     sim = Simulation(case, scene)
     probe = probe_for(case)
+    keep = [probe] + ([scene.inflow] if scene.inflow is not None else [])
+    if saved is not None:
+        checkpoint.restore_simulation(sim, saved)
     started = time.perf_counter()
     result = {}
 
@@ -39,9 +57,10 @@ def run_case(case, output_path, observers=(), stop_requested=lambda: False) -> R
         }
         return result["summary"]
 
-    writer = ResultWriter(output_path, case, code_version(), summarise)
+    writer = ResultWriter(output_path, case, code_version(), summarise, keep, saved)
+    restorer = [_RestoreState(keep, saved)] if saved is not None else []
     try:
-        status = sim.run([probe, writer, *observers], stop_requested)
+        status = sim.run([probe, *restorer, writer, *observers], stop_requested)
         reason = result["summary"]["reason"]
     except SimulationFailed as failure:
         status, reason = "failed", failure.reason

@@ -409,15 +409,20 @@ class Simulation:
         self.observers = observers
         for obs in observers:
             obs.on_start(self)
-        for obs in observers:
-            obs.on_frame(self)
+        if self.steps == 0:             # a resumed run's first frame is already in its file
+            for obs in observers:
+                obs.on_frame(self)
         next_output = numerics.output_interval
+        while next_output <= self.t * (1 + 1e-9):
+            next_output += numerics.output_interval
         end = numerics.end_time
         status, reason = "completed", ""
         try:
             while self.t < end * (1 - 1e-12):
                 if stop_requested():
                     status, reason = "interrupted", "stopped on request (Ctrl-C or a cancel)"
+                    for obs in observers:
+                        obs.on_frame(self)      # the state at the stop, and a checkpoint of it
                     break
                 if self.stop_reason:
                     reason = self.stop_reason

@@ -13,6 +13,8 @@ from pathlib import Path
 import h5py
 import numpy as np
 
+from engine.io import checkpoint
+
 FORMAT_VERSION = 1
 HEALTH_FIELDS = {
     "t": ("f8", "s", "simulated time at the end of the step"),
@@ -56,17 +58,27 @@ def _as_points(position):
 class ResultWriter:
     """Writes one run to ``path``; use as an observer of :meth:`engine.simulate.Simulation.run`."""
 
-    def __init__(self, path, case, code_version, summarise=None):
+    def __init__(self, path, case, code_version, summarise=None, keep=(), resume=None):
         self.path = Path(path)
         self.case = case
         self.code_version = code_version
         self.summarise = summarise   # callable(sim, status, reason) -> dict stored as the summary
+        self.keep = keep             # objects whose state goes into each checkpoint (engine/io/checkpoint.py)
+        self.resume = resume         # the Checkpoint this run resumes from, or None
         self.file = None
         self._health = {name: [] for name in HEALTH_FIELDS}
         self._last_frame_time = None
 
     # observer interface
     def on_start(self, sim):
+        if self.resume is not None:
+            f = self.file = h5py.File(self.path, "r+", libver="latest")
+            checkpoint.truncate(f, self.resume)
+            f.attrs.update({"status": "running", "status_reason": ""})
+            f.attrs["resumed"] = int(f.attrs.get("resumed", 0)) + 1
+            self._last_frame_time = self.resume.time
+            f.swmr_mode = True
+            return
         self.path.parent.mkdir(parents=True, exist_ok=True)
         f = self.file = h5py.File(self.path, "w", libver="latest")
         f.attrs.update({"droplab_format": FORMAT_VERSION, "code_version": self.code_version, "status": "running",
@@ -95,6 +107,7 @@ class ResultWriter:
             ds = _appendable(health, name, dtype)
             ds.attrs.update({"unit": unit, "description": description})
         f.create_dataset("events", shape=(0,), maxshape=(None,), dtype=EVENT_DTYPE, chunks=True)
+        checkpoint.create(f, sim)
         f.swmr_mode = True
 
     def on_step(self, sim, health):
@@ -128,6 +141,7 @@ class ResultWriter:
             _append(steps["PointDataOffsets"][name], [first_point])
         self._flush_health()
         self.file.flush()
+        checkpoint.write(self.file, sim, self.keep)
 
     def on_event(self, sim, event):
         row = np.zeros(1, dtype=EVENT_DTYPE)

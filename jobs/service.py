@@ -1,0 +1,155 @@
+"""The job service: the store, a queue backend, the limits, and the recovery policies, in one object.
+
+Settings come from the environment (each ``DROPLAB_*`` variable below); ``droplab serve`` flags override them.
+
+Recovery policies (what happens to a job when something under it stops):
+
+- The service stops (SIGTERM, Ctrl-C): each running job writes a checkpoint and goes back to ``queued``;
+  the next start runs it on from there. Queued jobs stay queued.
+- The service is killed (SIGKILL, a power cut): at the next start, running jobs whose heartbeat is older
+  than ``heartbeat_timeout_s`` are re-queued and resume from their last checkpoint (at most
+  ``RESTART_LIMIT`` times); those with a fresh heartbeat still have a live worker and are left to it.
+- A worker dies while the service runs (its process ends, or its heartbeat stops for
+  ``heartbeat_timeout_s``): that counts as a failed attempt. The job is re-queued to resume from its
+  checkpoint while it has had fewer than ``max_attempts`` attempts, else it ends ``failed`` with the reason.
+  The default, one attempt, fails it: the job itself may be what killed the worker (memory).
+"""
+import os
+import threading
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from jobs.store import JobStore
+
+RESTART_LIMIT = 5
+
+
+def default_data_dir() -> Path:
+    base = os.environ.get("XDG_DATA_HOME") or Path.home() / ".local" / "share"
+    return Path(base) / "droplab"
+
+
+def _env_int(name, default):
+    value = os.environ.get(name)
+    return default if value in (None, "") else int(value)
+
+
+@dataclass
+class Settings:
+    data_dir: Path = field(default_factory=lambda: Path(os.environ.get("DROPLAB_DATA") or default_data_dir()))
+    queue: str = field(default_factory=lambda: os.environ.get("DROPLAB_QUEUE", "local"))
+    workers: int = field(default_factory=lambda: _env_int("DROPLAB_WORKERS", max(1, (os.cpu_count() or 2) // 2)))
+    max_particles: int = field(default_factory=lambda: _env_int("DROPLAB_MAX_PARTICLES", 500_000))
+    max_queued: int = field(default_factory=lambda: _env_int("DROPLAB_MAX_QUEUED", 1000))
+    max_attempts: int = field(default_factory=lambda: _env_int("DROPLAB_MAX_ATTEMPTS", 1))
+    heartbeat_timeout_s: float = field(default_factory=lambda: float(os.environ.get("DROPLAB_HEARTBEAT_TIMEOUT",
+                                                                                    "60")))
+
+    def problems(self) -> list[str]:
+        cores = os.cpu_count() or 1
+        found = []
+        if not 0 <= self.workers <= cores:
+            found.append(f"workers = {self.workers}: allowed 0 to {cores} (the cores of this machine)")
+        if self.max_particles < 1000:
+            found.append(f"DROPLAB_MAX_PARTICLES = {self.max_particles}: at least 1000")
+        if self.max_queued < 1:
+            found.append(f"DROPLAB_MAX_QUEUED = {self.max_queued}: at least 1")
+        if self.max_attempts < 1:
+            found.append(f"DROPLAB_MAX_ATTEMPTS = {self.max_attempts}: at least 1")
+        if self.heartbeat_timeout_s < 5:
+            found.append(f"DROPLAB_HEARTBEAT_TIMEOUT = {self.heartbeat_timeout_s:g} s: at least 5 s")
+        if not (self.queue == "local" or self.queue.startswith(("redis://", "rediss://", "unix://"))):
+            found.append(f"DROPLAB_QUEUE = {self.queue!r}: 'local' or a redis:// URL")
+        return found
+
+
+class Refused(Exception):
+    """A request the limits refuse; ``status`` is the HTTP status that says why."""
+
+    def __init__(self, status, message, field=None):
+        super().__init__(message)
+        self.status, self.message, self.field = status, message, field
+
+
+class JobService:
+    def __init__(self, settings: Settings):
+        self.settings = settings
+        self.store = JobStore(settings.data_dir)
+        if settings.queue == "local":
+            from jobs.local import LocalBackend
+            self.backend = LocalBackend(self.store, settings.workers, self.worker_lost)
+        else:
+            from jobs.rq_backend import RQBackend
+            self.backend = RQBackend(self.store, settings.queue)
+        self._stop = threading.Event()
+        self._reaper = None
+
+    # ---- life -----------------------------------------------------------------------------------
+    def start(self):
+        self.recover_after_restart()
+        self.backend.start()
+        for job in self.store.list(state="queued", limit=10 ** 6)[0][::-1]:
+            self.backend.submit(job["id"])       # RQ: the queue may have lost them; a second copy is skipped
+        self._reaper = threading.Thread(target=self._reap, daemon=True, name="heartbeat-reaper")
+        self._reaper.start()
+
+    def stop(self):
+        self._stop.set()
+        self.backend.stop()
+
+    def recover_after_restart(self):
+        """Re-queue the running jobs that lost their worker with the previous service (see the module)."""
+        cutoff = time.time() - self.settings.heartbeat_timeout_s
+        for job in self.store.running():
+            if job["heartbeat"] is not None and job["heartbeat"] >= cutoff:
+                continue        # its worker is alive and will finish it
+            if job["attempts"] >= RESTART_LIMIT:
+                self.store.finish(job["id"], "failed", f"gave up after {job['attempts']} attempts that each ended "
+                                  "with the service")
+            else:
+                self.store.finish(job["id"], "queued", f"re-queued at a restart of the service; it resumes from "
+                                  f"its last checkpoint (t <= {job['sim_time_s']:.4g} s)")
+
+    def _reap(self):
+        while not self._stop.wait(min(5.0, self.settings.heartbeat_timeout_s / 4)):
+            try:
+                self.reap_lost_workers()
+            except Exception:       # the store is busy or briefly gone: try again at the next round
+                pass
+
+    def reap_lost_workers(self):
+        cutoff = time.time() - self.settings.heartbeat_timeout_s
+        for job in self.store.running():
+            if job["heartbeat"] is not None and job["heartbeat"] < cutoff:
+                self.worker_lost(job, f"no heartbeat from its worker ({job['worker']}) for more than "
+                                      f"{self.settings.heartbeat_timeout_s:g} s")
+
+    def worker_lost(self, job, what):
+        """A job whose worker died: retried from its checkpoint while attempts remain, else failed."""
+        where = f"at t = {job['sim_time_s']:.4g} s"
+        if job["attempts"] < self.settings.max_attempts:
+            if self.store.finish(job["id"], "queued", f"{what} {where}; re-queued to resume from its checkpoint "
+                                 f"(attempt {job['attempts'] + 1} of {self.settings.max_attempts})"):
+                self.backend.submit(job["id"])
+        else:
+            self.store.finish(job["id"], "failed", f"{what} {where}; the result file keeps the frames written "
+                              "before")
+
+    # ---- requests -------------------------------------------------------------------------------
+    def submit(self, case, comparison_id=None, variant=None) -> dict:
+        self.check_limits(case)
+        job = self.store.submit(case, comparison_id, variant)
+        self.backend.submit(job["id"])
+        return job
+
+    def check_limits(self, case, extra_jobs=1):
+        estimate = case.estimate_particles()
+        if estimate > self.settings.max_particles:
+            raise Refused(422, f"numerics.l0 = {case.numerics.l0:g} m gives about {estimate:,} particles; this "
+                          f"service runs at most {self.settings.max_particles:,} per job (DROPLAB_MAX_PARTICLES): "
+                          "use a larger l0", field="numerics.l0")
+        queued = self.store.count("queued")
+        if queued + extra_jobs > self.settings.max_queued:
+            raise Refused(429, f"{queued} jobs are queued and the service holds at most "
+                          f"{self.settings.max_queued} (DROPLAB_MAX_QUEUED): try again when some have run")
