@@ -89,7 +89,7 @@ class JobService:
     def start(self):
         self.recover_after_restart()
         self.backend.start()
-        for job in self.store.list(state="queued", limit=10 ** 6)[0][::-1]:
+        for job in self.store.query(state="queued", limit=10 ** 6)[0][::-1]:
             self.backend.submit(job["id"])       # RQ: the queue may have lost them; a second copy is skipped
         self._reaper = threading.Thread(target=self._reap, daemon=True, name="heartbeat-reaper")
         self._reaper.start()

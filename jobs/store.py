@@ -121,7 +121,7 @@ class JobStore:
             row = db.execute("SELECT * FROM jobs WHERE id = ?", (job_id,)).fetchone()
         return _job(row) if row else None
 
-    def list(self, state=None, kind=None, case_name=None, comparison_id=None, limit=50, offset=0):
+    def query(self, state=None, kind=None, case_name=None, comparison_id=None, limit=50, offset=0):
         """Jobs newest first, filtered; returns (jobs, total count of the filter)."""
         where, args = [], []
         for column, value in (("state", state), ("kind", kind), ("case_name", case_name),
@@ -220,7 +220,7 @@ class JobStore:
             db.execute("DELETE FROM jobs WHERE id = ?", (job_id,))
 
     def running(self) -> list[dict]:
-        return self.list(state="running", limit=10_000)[0]
+        return self.query(state="running", limit=10_000)[0]
 
     # ---- user materials ---------------------------------------------------------------------------
     def add_material(self, key, kind, data):

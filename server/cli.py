@@ -205,6 +205,70 @@ def command_materials(args):
     return 0
 
 
+def command_serve(args):
+    from jobs.service import Settings
+
+    settings = Settings()
+    if args.data:
+        settings.data_dir = Path(args.data)
+    if args.workers is not None:
+        settings.workers = args.workers
+    if args.queue:
+        settings.queue = args.queue
+    problems = settings.problems()
+    submissions = []
+    for name in args.submit or []:
+        try:
+            submissions.append(_shipped_case(name))
+        except SpecError as error:
+            problems += error.lines
+    if problems:
+        for line in problems:
+            print(f"droplab: {line}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    import uvicorn
+    from server.app import create_app
+
+    app = create_app(settings)
+    for case in submissions:
+        job = app.state.service.submit(case)
+        print(f"droplab: queued {case.name} as job {job['id']}", file=sys.stderr)
+    base = f"http://{args.host}:{args.port}"
+    backend = "local workers" if settings.queue == "local" else f"RQ on {settings.queue}"
+    print(f"droplab: serving on {base} ({settings.workers if settings.queue == 'local' else 'external'} "
+          f"{backend}; data in {settings.data_dir})\n  API docs: {base}/docs\n  jobs:     {base}/jobs",
+          file=sys.stderr, flush=True)
+    uvicorn.run(app, host=args.host, port=args.port, log_level=args.log_level, timeout_graceful_shutdown=5)
+    return 0
+
+
+def command_worker(args):
+    from jobs.rq_backend import work
+    from jobs.service import Settings
+
+    settings = Settings()
+    url = args.queue or settings.queue
+    if not url.startswith(("redis://", "rediss://", "unix://")):
+        print("droplab: a worker needs the Redis URL of the queue: --queue redis://HOST:6379/0 or DROPLAB_QUEUE",
+              file=sys.stderr)
+        return EXIT_BAD_INPUT
+    data = Path(args.data) if args.data else settings.data_dir
+    import os
+    os.environ["DROPLAB_DATA"] = str(data)
+    print(f"droplab: worker on {url}, data in {data}", file=sys.stderr, flush=True)
+    work(url, burst=args.burst)
+    return 0
+
+
+def _shipped_case(name):
+    from engine.spec.library import resolve_materials
+    from engine.spec.loading import read_case_file, shipped_cases, validate_case
+    cases = shipped_cases()
+    if name not in cases:
+        raise SpecError([f"--submit {name}: not a shipped case (known: {', '.join(cases)})"])
+    return validate_case(resolve_materials(read_case_file(cases[name])))
+
+
 def parser():
     top = argparse.ArgumentParser(prog="droplab", description="MPS simulation of liquids pushed out of catheters.")
     commands = top.add_subparsers(dest="command", required=True)
@@ -225,6 +289,21 @@ def parser():
     materials = commands.add_parser("materials", help="list the materials library (shipped and DROPLAB_MATERIALS)")
     materials.add_argument("--json", action="store_true", help="print the entries as JSON")
     materials.set_defaults(handler=command_materials)
+    serve = commands.add_parser("serve", help="start the service: REST API, job store and workers (docs/service.md)")
+    serve.add_argument("--host", default="127.0.0.1", help="address to listen on (default 127.0.0.1)")
+    serve.add_argument("--port", type=int, default=8000, help="API port (default 8000)")
+    serve.add_argument("--data", help="data folder: job store, results, logs (default DROPLAB_DATA or "
+                                      "~/.local/share/droplab)")
+    serve.add_argument("--workers", type=int, help="local worker processes (default DROPLAB_WORKERS or half the cores)")
+    serve.add_argument("--queue", help="'local' (default) or a redis:// URL for RQ workers (DROPLAB_QUEUE)")
+    serve.add_argument("--submit", action="append", metavar="CASE", help="queue a shipped case at start (repeatable)")
+    serve.add_argument("--log-level", default="info", choices=["critical", "error", "warning", "info", "debug"])
+    serve.set_defaults(handler=command_serve)
+    worker = commands.add_parser("worker", help="run an RQ worker for a service started with a redis:// queue")
+    worker.add_argument("--queue", help="Redis URL (default DROPLAB_QUEUE)")
+    worker.add_argument("--data", help="the service's data folder, shared (default DROPLAB_DATA)")
+    worker.add_argument("--burst", action="store_true", help="exit when the queue is empty")
+    worker.set_defaults(handler=command_worker)
     return top
 
 

@@ -119,35 +119,40 @@ class MaterialLibrary:
             return self._add_pairs(data, file)
         if stem == "pairs" or not isinstance(data, dict):
             return [f"{file}: the top level must be a mapping (one material) or, for pairs, a list of pair entries"]
+        return self.add_material(stem, data, str(file))
+
+    def add_material(self, key, data, where) -> list[str]:
+        """Add one liquid or solid (``data`` holds its ``kind`` and fields); returns its problems."""
         kind = data.get("kind")
         if not isinstance(kind, str) or kind not in MATERIAL_KINDS:
-            return [f"{file}: kind: {'missing' if kind is None else repr(kind) + ' is not a material kind'} "
+            return [f"{where}: kind: {'missing' if kind is None else repr(kind) + ' is not a material kind'} "
                     f"(allowed: {', '.join(MATERIAL_KINDS)})"]
-        values, problems = _validate(MATERIAL_KINDS[kind], {k: v for k, v in data.items() if k != "kind"}, file)
+        values, problems = _validate(MATERIAL_KINDS[kind], {k: v for k, v in data.items() if k != "kind"}, where)
         if values is not None:
-            self._materials[stem] = Entry(stem, kind, values, str(file))
+            self._materials[key] = Entry(key, kind, values, where)
         return problems
 
     def _add_pairs(self, items, file) -> list[str]:
         problems = []
         for number, item in enumerate(items, 1):
-            where = f"{file}: entry {number}"
-            if not isinstance(item, dict):
-                problems.append(f"{where}: must be a mapping of fields (kind, the two keys, energy, source)")
-                continue
-            kind = item.get("kind")
-            if not isinstance(kind, str) or kind not in PAIR_KINDS:
-                problems.append(f"{where}: kind: {'missing' if kind is None else repr(kind) + ' is not a pair kind'} "
-                                f"(allowed: {', '.join(PAIR_KINDS)})")
-                continue
-            values, found = _validate(PAIR_KINDS[kind], {k: v for k, v in item.items() if k != "kind"}, where)
-            problems += found
-            if values is not None:
-                key = _pair_key(kind, values)
-                self._pairs[key] = Entry("/".join(key[1]), kind, values, str(file))
+            problems += self.add_pair(item, f"{file}: entry {number}", str(file))
         return problems
 
-    def _check_pairs(self) -> list[str]:
+    def add_pair(self, item, where, source_file=None) -> list[str]:
+        """Add one pair energy (a mapping with ``kind`` solid_liquid or liquid_liquid); returns its problems."""
+        if not isinstance(item, dict):
+            return [f"{where}: must be a mapping of fields (kind, the two keys, energy, source)"]
+        kind = item.get("kind")
+        if not isinstance(kind, str) or kind not in PAIR_KINDS:
+            return [f"{where}: kind: {'missing' if kind is None else repr(kind) + ' is not a pair kind'} "
+                    f"(allowed: {', '.join(PAIR_KINDS)})"]
+        values, problems = _validate(PAIR_KINDS[kind], {k: v for k, v in item.items() if k != "kind"}, where)
+        if values is not None:
+            key = _pair_key(kind, values)
+            self._pairs[key] = Entry("/".join(key[1]), kind, values, source_file or where)
+        return problems
+
+    def check_pairs(self) -> list[str]:
         """Every pair must name materials of the right kind."""
         problems = []
         for entry in self._pairs.values():
@@ -181,7 +186,7 @@ def load_library(extra_dirs=None) -> MaterialLibrary:
     for files in groups:
         for file in files:
             problems += library._add_file(file)
-    problems += library._check_pairs()
+    problems += library.check_pairs()
     if problems:
         raise SpecError(problems)
     return library

@@ -47,31 +47,49 @@ def read_case_file(path) -> dict:
 
 def apply_overrides(data: dict, assignments) -> dict:
     """Apply ``key.path=value`` strings; the value is read as YAML (numbers, booleans, lists)."""
-    problems = []
+    values, problems = {}, []
     for assignment in assignments:
         key, sep, raw = assignment.partition("=")
         if not sep or not key.strip():
             problems.append(f"--set {assignment}: expected key.path=value")
             continue
-        parts = key.strip().split(".")
         try:
-            value = yaml.safe_load(raw)
+            values[key.strip()] = yaml.safe_load(raw)
         except yaml.YAMLError:
-            value = raw
+            values[key.strip()] = raw
+    problems += [f"--set {line}" for line in set_fields(data, values)]
+    if problems:
+        raise SpecError(problems)
+    return data
+
+
+def set_fields(data: dict, values: dict) -> list[str]:
+    """Set ``{"numerics.l0": 2e-4, ...}`` in the nested ``data``; returns one line per key that cannot be set."""
+    problems = []
+    for key, value in values.items():
+        parts = key.split(".")
+        if not all(parts):
+            problems.append(f"{key}: expected field names separated by dots")
+            continue
         node = data
         for part in parts[:-1]:
             child = node.get(part)
             if child is None:
                 child = node[part] = {}
             if not isinstance(child, dict):
-                problems.append(f"--set {assignment}: {part} is not a group of fields")
+                problems.append(f"{key}: {part} is not a group of fields")
                 break
             node = child
         else:
             node[parts[-1]] = value
-    if problems:
-        raise SpecError(problems)
-    return data
+    return problems
+
+
+def shipped_cases() -> dict:
+    """The case files that come with droplab, by name (file stem)."""
+    from importlib import resources
+    return {Path(f.name).stem: f for f in sorted(resources.files("cases").iterdir(), key=lambda f: f.name)
+            if f.name.endswith((".yaml", ".yml", ".json"))}
 
 
 def validate_case(data: dict):
