@@ -6,15 +6,17 @@ Recovery policies (what happens to a job when something under it stops):
 
 - The service stops (SIGTERM, Ctrl-C): each running job writes a checkpoint and goes back to ``queued``;
   the next start runs it on from there. Queued jobs stay queued.
-- The service is killed (SIGKILL, a power cut): at the next start, running jobs whose heartbeat is older
-  than ``heartbeat_timeout_s`` are re-queued and resume from their last checkpoint (at most
-  ``RESTART_LIMIT`` times); those with a fresh heartbeat still have a live worker and are left to it.
+- The service is killed (SIGKILL, a power cut): at the next start, running jobs whose worker is gone (a
+  process of this machine that no longer exists, or a heartbeat older than ``heartbeat_timeout_s``) are
+  re-queued and resume from their last checkpoint (at most ``RESTART_LIMIT`` times); those whose worker
+  still lives (a local worker finishes the job it holds when its service dies) are left to it.
 - A worker dies while the service runs (its process ends, or its heartbeat stops for
   ``heartbeat_timeout_s``): that counts as a failed attempt. The job is re-queued to resume from its
   checkpoint while it has had fewer than ``max_attempts`` attempts, else it ends ``failed`` with the reason.
   The default, one attempt, fails it: the job itself may be what killed the worker (memory).
 """
 import os
+import socket
 import threading
 import time
 from dataclasses import dataclass, field
@@ -100,9 +102,8 @@ class JobService:
 
     def recover_after_restart(self):
         """Re-queue the running jobs that lost their worker with the previous service (see the module)."""
-        cutoff = time.time() - self.settings.heartbeat_timeout_s
         for job in self.store.running():
-            if job["heartbeat"] is not None and job["heartbeat"] >= cutoff:
+            if not self.worker_gone(job):
                 continue        # its worker is alive and will finish it
             if job["attempts"] >= RESTART_LIMIT:
                 self.store.finish(job["id"], "failed", f"gave up after {job['attempts']} attempts that each ended "
@@ -118,11 +119,22 @@ class JobService:
             except Exception:       # the store is busy or briefly gone: try again at the next round
                 pass
 
+    def worker_gone(self, job) -> bool:
+        """Whether a running job's worker has died: its process is gone (this machine), or its heartbeat is."""
+        host, _, pid = (job["worker"] or "").rpartition(":")
+        if host == socket.gethostname() and pid.isdigit():
+            try:
+                os.kill(int(pid), 0)
+            except ProcessLookupError:
+                return True
+            except PermissionError:
+                pass
+        return job["heartbeat"] is None or job["heartbeat"] < time.time() - self.settings.heartbeat_timeout_s
+
     def reap_lost_workers(self):
-        cutoff = time.time() - self.settings.heartbeat_timeout_s
         for job in self.store.running():
-            if job["heartbeat"] is not None and job["heartbeat"] < cutoff:
-                self.worker_lost(job, f"no heartbeat from its worker ({job['worker']}) for more than "
+            if self.worker_gone(job):
+                self.worker_lost(job, f"its worker ({job['worker']}) is gone: no process or no heartbeat for "
                                       f"{self.settings.heartbeat_timeout_s:g} s")
 
     def worker_lost(self, job, what):
