@@ -5,6 +5,7 @@ or a bug all end the job ``failed`` with the reason, and the log and the result 
 A cancel ends it ``cancelled`` within one output interval (the check is on every step); a shutdown of the
 service puts it back in the queue, and the next run resumes from the checkpoint in its result file.
 """
+import math
 import os
 import socket
 import threading
@@ -138,12 +139,14 @@ def _run(store, job, log, shutdown):
 
 
 def _plain(event) -> dict:
-    """An engine event as JSON-ready numbers and lists."""
+    """An engine event as JSON-ready numbers and lists (a figure that could not be measured, NaN, is None)."""
     out = {}
     for name, value in event.items():
         if hasattr(value, "tolist"):
             value = value.tolist()
         elif isinstance(value, bytes):
             value = value.decode()
+        if isinstance(value, float) and not math.isfinite(value):
+            value = None
         out[name] = value
     return out

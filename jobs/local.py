@@ -35,6 +35,7 @@ class LocalBackend:
         self.processes = []
         self.stopping = threading.Event()
         self.watcher = None
+        self.host = worker_name().split(":")[0]
 
     def start(self):
         for _ in range(self.count):
@@ -44,6 +45,10 @@ class LocalBackend:
 
     def submit(self, job_id):
         """Workers find queued jobs themselves."""
+
+    def owns(self, worker) -> bool:
+        """Whether ``worker`` (host:pid) is one of the processes this backend started and watches."""
+        return worker in {f"{self.host}:{process.pid}" for process in self.processes}
 
     def stop(self, grace_s=60.0):
         """Ask every worker to checkpoint and stop; kill those that do not within ``grace_s``."""
@@ -68,7 +73,6 @@ class LocalBackend:
                                 stdin=subprocess.DEVNULL)
 
     def _watch(self):
-        host = worker_name().split(":")[0]
         while not self.stopping.wait(POLL_S):
             for index, process in enumerate(self.processes):
                 code = process.poll()
@@ -76,7 +80,7 @@ class LocalBackend:
                     continue
                 how = f"killed by {signal.Signals(-code).name}" if code < 0 else f"exited with code {code}"
                 for job in self.store.running():
-                    if job["worker"] == f"{host}:{process.pid}":
+                    if job["worker"] == f"{self.host}:{process.pid}":
                         self.on_lost(job, f"its worker process (pid {process.pid}) was {how}")
                 self.processes[index] = self._spawn()
 

@@ -39,6 +39,10 @@ class RQBackend:
     def submit(self, job_id):
         enqueue(self.queue, self.store, self.url, job_id)
 
+    def owns(self, worker) -> bool:
+        """RQ workers are watched through their heartbeat only."""
+        return False
+
     def stop(self, grace_s=0.0):
         """The workers are not ours: they go on with the queue."""
 

@@ -66,6 +66,20 @@ class Settings:
         return found
 
 
+def _process_alive(pid) -> bool:
+    """Whether process ``pid`` of this machine runs (a zombie, dead but not yet reaped, does not)."""
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    try:
+        return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0] != "Z"
+    except (OSError, IndexError):
+        return True
+
+
 class Refused(Exception):
     """A request the limits refuse; ``status`` is the HTTP status that says why."""
 
@@ -86,6 +100,7 @@ class JobService:
             self.backend = RQBackend(self.store, settings.queue)
         self._stop = threading.Event()
         self._reaper = None
+        self.inherited = set()      # ids of jobs running when this service started, on workers of the last one
 
     # ---- life -----------------------------------------------------------------------------------
     def start(self):
@@ -101,16 +116,22 @@ class JobService:
         self.backend.stop()
 
     def recover_after_restart(self):
-        """Re-queue the running jobs that lost their worker with the previous service (see the module)."""
+        """Re-queue the running jobs that lost their worker with the previous service (see the module); those
+        whose worker still lives are watched, and follow the same policy if it dies later."""
+        self.inherited = set()
         for job in self.store.running():
-            if not self.worker_gone(job):
-                continue        # its worker is alive and will finish it
-            if job["attempts"] >= RESTART_LIMIT:
-                self.store.finish(job["id"], "failed", f"gave up after {job['attempts']} attempts that each ended "
-                                  "with the service")
+            if self.worker_gone(job):
+                self._requeue_after_restart(job)
             else:
-                self.store.finish(job["id"], "queued", f"re-queued at a restart of the service; it resumes from "
-                                  f"its last checkpoint (t <= {job['sim_time_s']:.4g} s)")
+                self.inherited.add(job["id"])
+
+    def _requeue_after_restart(self, job):
+        if job["attempts"] >= RESTART_LIMIT:
+            self.store.finish(job["id"], "failed", f"gave up after {job['attempts']} attempts that each ended "
+                              "with the service")
+        elif self.store.finish(job["id"], "queued", "re-queued at a restart of the service; it resumes from its "
+                               f"last checkpoint (t <= {job['sim_time_s']:.4g} s)"):
+            self.backend.submit(job["id"])
 
     def _reap(self):
         while not self._stop.wait(min(5.0, self.settings.heartbeat_timeout_s / 4)):
@@ -122,18 +143,17 @@ class JobService:
     def worker_gone(self, job) -> bool:
         """Whether a running job's worker has died: its process is gone (this machine), or its heartbeat is."""
         host, _, pid = (job["worker"] or "").rpartition(":")
-        if host == socket.gethostname() and pid.isdigit():
-            try:
-                os.kill(int(pid), 0)
-            except ProcessLookupError:
-                return True
-            except PermissionError:
-                pass
+        if host == socket.gethostname() and pid.isdigit() and not _process_alive(int(pid)):
+            return True
         return job["heartbeat"] is None or job["heartbeat"] < time.time() - self.settings.heartbeat_timeout_s
 
     def reap_lost_workers(self):
         for job in self.store.running():
-            if self.worker_gone(job):
+            if self.backend.owns(job["worker"]) or not self.worker_gone(job):
+                continue        # the backend watches its own workers, and can say what happened to them
+            if job["id"] in self.inherited:       # a worker of the previous service: that service's end
+                self._requeue_after_restart(job)
+            else:
                 self.worker_lost(job, f"its worker ({job['worker']}) is gone: no process or no heartbeat for "
                                       f"{self.settings.heartbeat_timeout_s:g} s")
 

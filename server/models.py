@@ -54,6 +54,7 @@ class JobOut(BaseModel):
     eta_s: Optional[float] = Field(description="Estimated wall time left (s)")
     drops: int = Field(description="Drops detached so far")
     attempts: int = Field(description="Times a worker has taken the job (a resume counts)")
+    worker: Optional[str] = Field(description="host:pid of the worker that runs or ran it")
     reason: str = Field(description="Why it ended as it did, or why it was re-queued")
     particles_estimate: int = Field(description="Particle count estimated from the spec")
     comparison_id: Optional[str] = None

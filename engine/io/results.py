@@ -7,6 +7,7 @@ The writer switches the file to SWMR mode after creating every dataset, so anoth
 follow it while it is written; each frame is flushed as a whole.
 """
 import json
+import os
 import time
 from pathlib import Path
 
@@ -72,6 +73,7 @@ class ResultWriter:
     # observer interface
     def on_start(self, sim):
         if self.resume is not None:
+            _rewrite(self.path)
             f = self.file = h5py.File(self.path, "r+", libver="latest")
             checkpoint.truncate(f, self.resume)
             f.attrs.update({"status": "running", "status_reason": ""})
@@ -167,6 +169,17 @@ class ResultWriter:
         for name, values in self._health.items():
             _append(group[name], values)
             values.clear()
+
+
+def _rewrite(path):
+    """Copy a result file into a fresh one in its place. A writer that was killed leaves the file marked as
+    open for writing, and HDF5 opens such a file only for reading; the copy is a clean file to append to."""
+    fresh = path.with_name(path.name + ".resume")
+    with h5py.File(path, "r", libver="latest", swmr=True) as old, h5py.File(fresh, "w", libver="latest") as new:
+        for name in old:
+            old.copy(old[name], new, name=name)
+        new.attrs.update(old.attrs)
+    os.replace(fresh, path)
 
 
 class ResultFile:
