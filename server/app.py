@@ -163,11 +163,15 @@ def create_app(settings: Settings | None = None, start_service=True) -> FastAPI:
         return read_case_file(cases[name])
 
     def build_case(data, overrides, lib, where=""):
-        problems = [{"field": line.partition(":")[0], "message": line} for line in set_fields(data, overrides)]
-        if problems:
-            raise ApiError(422, "invalid overrides", "an override cannot be applied", problems)
+        """Whole-field overrides first (so that ``liquid: water`` swaps a material before the library is read),
+        then the library, then dotted overrides (so that ``liquid.viscosity`` changes a library liquid)."""
+        whole = {key: value for key, value in overrides.items() if "." not in key}
+        dotted = {key: value for key, value in overrides.items() if "." in key}
         try:
-            return validate_case(resolve_materials(data, lib))
+            _override(data, whole)
+            resolve_materials(data, lib)
+            _override(data, dotted)
+            return validate_case(data)
         except SpecError as error:
             raise ApiError(422, "invalid spec", f"the spec{where} is not valid", _spec_problems(error)) from None
 
@@ -409,6 +413,12 @@ def create_app(settings: Settings | None = None, start_service=True) -> FastAPI:
         return PlainTextResponse(out.getvalue(), media_type="text/csv")
 
     return app
+
+
+def _override(data, values):
+    problems = set_fields(data, values)
+    if problems:
+        raise SpecError(problems)
 
 
 def _row(job) -> ComparisonRow:

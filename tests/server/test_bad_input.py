@@ -140,3 +140,12 @@ def test_schemathesis_finds_no_server_error_and_no_answer_off_the_schema(server)
             failures.append(f"{operation.method.upper()} {operation.path}: {str(error)[:600]}")
     assert not failures, "\n".join(failures)
     assert len(calls) > 100 and any(code < 300 for code in calls) and any(code >= 400 for code in calls)
+
+
+def test_overrides_swap_a_material_or_change_a_library_one(server):
+    got, job = server.call("POST", "/jobs", {"case": "catheter_preview_2d",
+                                             "overrides": {"liquid": "water", "liquid.viscosity": 2e-3,
+                                                           "interfacial_tension": 0.03, "solid_liquid_energy": 0.01}})
+    assert got == 201, job
+    assert job["spec"]["liquid"]["name"] == "water" and job["spec"]["liquid"]["viscosity"] == 2e-3
+    assert server.call("POST", f"/jobs/{job['id']}/cancel")[1]["state"] == "cancelled"
