@@ -1,6 +1,7 @@
 """Bad input over HTTP: each refused with a 4xx in the one error shape, naming the problem; nothing queued.
 Then schemathesis against the OpenAPI schema: no 5xx, no answer that breaks the schema."""
 import json
+import socket
 
 import pytest
 
@@ -79,12 +80,36 @@ def test_bad_input_is_refused_naming_the_problem(server, what, method, path, bod
     assert server.call("GET", "/")[1]["queued"] == before      # nothing half-submitted
 
 
+def _raw_post(server, headers, body):
+    """POST over a bare socket; the server may answer and close before the body is all sent."""
+    with socket.create_connection(("127.0.0.1", server.port), timeout=30) as sock:
+        head = f"POST /jobs HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n{headers}\r\n"
+        sock.sendall(head.encode())
+        try:
+            for start in range(0, len(body), 65536):
+                sock.sendall(body[start:start + 65536])
+        except (BrokenPipeError, ConnectionResetError):
+            pass
+        answer = b""
+        while b"\r\n\r\n" not in answer or not answer.rstrip().endswith(b"}"):
+            chunk = sock.recv(65536)
+            if not chunk:
+                break
+            answer += chunk
+    status = int(answer.split(b" ", 2)[1])
+    return status, answer[answer.index(b"{"):answer.rindex(b"}") + 1]
+
+
 def test_malformed_json_and_huge_bodies_are_refused(server):
     got, answer = server.call("POST", "/jobs", b"{not json")
     assert got == 422 and answer["error"]["problems"]
     huge = json.dumps({"spec": {**GOOD_SPEC, "description": "x" * (2 << 20)}}).encode()
-    got, answer = server.call("POST", "/jobs", huge)
-    assert got == 413 and "limited to" in answer["error"]["detail"]
+    status, body = _raw_post(server, f"Content-Length: {len(huge)}\r\n", huge)
+    assert status == 413 and b"limited to" in body
+    chunked = b"".join(b"%x\r\n%s\r\n" % (len(huge[i:i + 65536]), huge[i:i + 65536])
+                       for i in range(0, len(huge), 65536)) + b"0\r\n\r\n"
+    status, body = _raw_post(server, "Transfer-Encoding: chunked\r\n", chunked)    # no length announced
+    assert status == 413 and b"limited to" in body
 
 
 def test_the_queue_limit_refuses_with_429(server):
