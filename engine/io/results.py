@@ -85,7 +85,8 @@ class ResultWriter:
         f = self.file = h5py.File(self.path, "w", libver="latest")
         f.attrs.update({"droplab_format": FORMAT_VERSION, "code_version": self.code_version, "status": "running",
                         "status_reason": "", "case_kind": self.case.kind, "case_name": self.case.name,
-                        "dimension": sim.dimension, "l0_m": sim.l0, "created": time.strftime("%Y-%m-%dT%H:%M:%S%z")})
+                        "dimension": sim.dimension, "l0_m": sim.l0, "created": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
+                        "summary": "{}"})
         f.create_dataset("spec", data=self.case.model_dump_json(indent=1))
         vtk = f.create_group("VTKHDF")
         vtk.attrs["Version"] = np.array([2, 2], dtype=np.int64)
@@ -153,14 +154,14 @@ class ResultWriter:
         self.file.flush()
 
     def on_finish(self, sim, status, reason):
+        """The last health rows, the step count ParaView reads, the status and the summary; written in place
+        (SWMR mode allows changing attributes), so a reader that follows the file never blocks the writer."""
         self._flush_health()
-        self.file.close()
         summary = self.summarise(sim, status, reason) if self.summarise else {}
-        with h5py.File(self.path, "r+", libver="latest") as f:
-            f["VTKHDF/Steps"].attrs["NSteps"] = np.int64(f["VTKHDF/Steps/Values"].shape[0])
-            f.attrs["status"] = status
-            f.attrs["status_reason"] = reason
-            f.attrs["summary"] = json.dumps(summary)
+        f = self.file
+        f["VTKHDF/Steps"].attrs["NSteps"] = np.int64(f["VTKHDF/Steps/Values"].shape[0])
+        f.attrs.update({"status": status, "status_reason": reason, "summary": json.dumps(summary)})
+        f.close()
 
     def _flush_health(self):
         if not self._health["t"]:
