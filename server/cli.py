@@ -230,15 +230,62 @@ def command_serve(args):
     from server.app import create_app
 
     app = create_app(settings)
+    store = app.state.service.store
     for case in submissions:
         job = app.state.service.submit(case)
         print(f"droplab: queued {case.name} as job {job['id']}", file=sys.stderr)
     base = f"http://{args.host}:{args.port}"
+    viewer = None
+    if args.viewer_port:
+        from web.viewer import Runs, Viewer
+        viewer = Viewer(Runs(store=store), host=args.host, port=args.viewer_port, api_url=base,
+                        library=lambda: _material_names(store))
     backend = "local workers" if settings.queue == "local" else f"RQ on {settings.queue}"
     print(f"droplab: serving on {base} ({settings.workers if settings.queue == 'local' else 'external'} "
-          f"{backend}; data in {settings.data_dir})\n  API docs: {base}/docs\n  jobs:     {base}/jobs",
-          file=sys.stderr, flush=True)
-    uvicorn.run(app, host=args.host, port=args.port, log_level=args.log_level, timeout_graceful_shutdown=5)
+          f"{backend}; data in {settings.data_dir})\n  API docs: {base}/docs\n  jobs:     {base}/jobs"
+          + (f"\n  viewer:   http://{args.host}:{args.viewer_port}" if viewer else ""), file=sys.stderr, flush=True)
+    try:
+        uvicorn.run(app, host=args.host, port=args.port, log_level=args.log_level, timeout_graceful_shutdown=5)
+    finally:
+        if viewer is not None:
+            viewer.close()
+    return 0
+
+
+def _material_names(store):
+    from engine.spec.library import load_library
+    names = load_library().names()
+    for material in store.materials():
+        if material["kind"] in ("liquid", "solid"):
+            names[f"{material['kind']}s"] = sorted({*names[f"{material['kind']}s"], material["key"]})
+    return names
+
+
+def command_view(args):
+    from web.viewer import Runs, Viewer
+    path = Path(args.result)
+    if not path.exists():
+        print(f"droplab: {path}: no such file", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    viewer = Viewer(Runs(single_file=path), host=args.host, port=args.port)
+    print(f"droplab: viewing {path} at http://{args.host}:{args.port} (Ctrl-C to stop)", file=sys.stderr, flush=True)
+    try:
+        while True:
+            time.sleep(3600)
+    finally:
+        viewer.close()
+
+
+def command_export(args):
+    from web.export import replay_html
+    try:
+        html = replay_html(args.result)
+    except (OSError, ValueError, KeyError) as error:
+        print(f"droplab: cannot read {args.result}: {error}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    output = Path(args.output or Path(args.result).with_suffix(".html"))
+    output.write_text(html, encoding="utf-8")
+    print(f"droplab: wrote {output} ({len(html) / 1e6:.2f} MB)", file=sys.stderr)
     return 0
 
 
@@ -298,12 +345,22 @@ def parser():
     serve.add_argument("--queue", help="'local' (default) or a redis:// URL for RQ workers (DROPLAB_QUEUE)")
     serve.add_argument("--submit", action="append", metavar="CASE", help="queue a shipped case at start (repeatable)")
     serve.add_argument("--log-level", default="info", choices=["critical", "error", "warning", "info", "debug"])
+    serve.add_argument("--viewer-port", type=int, default=8080, help="port of the browser viewer (0: none)")
     serve.set_defaults(handler=command_serve)
     worker = commands.add_parser("worker", help="run an RQ worker for a service started with a redis:// queue")
     worker.add_argument("--queue", help="Redis URL (default DROPLAB_QUEUE)")
     worker.add_argument("--data", help="the service's data folder, shared (default DROPLAB_DATA)")
     worker.add_argument("--burst", action="store_true", help="exit when the queue is empty")
     worker.set_defaults(handler=command_worker)
+    view = commands.add_parser("view", help="show one result file in the browser viewer")
+    view.add_argument("result")
+    view.add_argument("--host", default="127.0.0.1")
+    view.add_argument("--port", type=int, default=8080, help="viewer port (default 8080)")
+    view.set_defaults(handler=command_view)
+    export = commands.add_parser("export", help="write a self-contained HTML replay of a result file")
+    export.add_argument("result")
+    export.add_argument("-o", "--output", help="HTML file (default: the result's name with .html)")
+    export.set_defaults(handler=command_export)
     return top
 
 

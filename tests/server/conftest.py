@@ -25,7 +25,8 @@ class LiveServer:
     """``droplab serve`` in its own process group; ``start()``, ``kill()`` and ``start()`` again on one data folder."""
 
     def __init__(self, data_dir, *args, env=None):
-        self.data_dir, self.args, self.env = data_dir, list(args), env or {}
+        self.data_dir, self.env = data_dir, env or {}
+        self.args = list(args) if "--viewer-port" in args else [*args, "--viewer-port", "0"]
         self.port = free_port()
         self.process = None
         self.log = data_dir.parent / f"serve-{self.port}.log"

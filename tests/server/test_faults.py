@@ -57,7 +57,7 @@ def test_an_unwritable_result_fails_the_job_with_the_reason(serve, tmp_path):
     job = server.submit("hydrostatic_2d")
     (server.data_dir / "results" / f"{job['id']}.h5").mkdir()       # something that is not a file is in the way
     server.stop()
-    server.args = ["--workers", "1"]
+    server.args = ["--workers", "1", "--viewer-port", "0"]
     server.start()
     done = server.wait(job["id"])
     assert done["state"] == "failed" and "cannot write the result file" in done["reason"], done["reason"]
