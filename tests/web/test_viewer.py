@@ -1,0 +1,166 @@
+"""The viewer in a real browser: Debian's chromium, headless, driven by Playwright, against a live `droplab serve`."""
+import io
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from tests.server.conftest import LiveServer, free_port
+
+CHROMIUM = "/usr/bin/chromium"
+DRIP = yaml.safe_load((Path(__file__).parents[1] / "server" / "data" / "drip_2d.yaml").read_text())
+
+
+@pytest.fixture(scope="module")
+def browser():
+    assert Path(CHROMIUM).exists(), "chromium is missing: .ci/run installs Debian's chromium"
+    from playwright.sync_api import sync_playwright
+    with sync_playwright() as playwright:
+        browser = playwright.chromium.launch(executable_path=CHROMIUM, args=[
+            "--no-sandbox", "--use-angle=swiftshader", "--enable-unsafe-swiftshader"])
+        yield browser
+        browser.close()
+
+
+@pytest.fixture(scope="module")
+def service(tmp_path_factory):
+    viewer_port = free_port()
+    live = LiveServer(tmp_path_factory.mktemp("viewer") / "data", "--workers", "1", "--viewer-port",
+                      str(viewer_port))
+    live.viewer_url = f"http://127.0.0.1:{viewer_port}"
+    live.start()
+    yield live
+    live.stop()
+
+
+def open_viewer(browser, service):
+    page = browser.new_page(viewport={"width": 1280, "height": 800})
+    page.goto(service.viewer_url)
+    page.get_by_role("tab", name="Runs").wait_for(timeout=30_000)
+    return page
+
+
+def choose(page, label, option):
+    page.get_by_label(label, exact=True).click()
+    page.get_by_role("option", name=option).click()
+
+
+def scene_pixels(page):
+    """The 3D canvas as an (H, W, 3) array (the control panel is cut off: it lies over the right side)."""
+    from PIL import Image
+    canvas = page.locator("canvas").first
+    image = np.asarray(Image.open(io.BytesIO(canvas.screenshot())).convert("RGB")).astype(int)
+    return image[:, : int(image.shape[1] * 0.6)]
+
+
+def coloured(pixels):
+    """Fraction of pixels that are clearly coloured (not the white, grey background)."""
+    spread = pixels.max(axis=2) - pixels.min(axis=2)
+    return float((spread > 60).mean())
+
+
+def wait_for_text(page, text, timeout=120):
+    page.get_by_text(text).first.wait_for(timeout=timeout * 1000)
+
+
+def test_the_page_loads_shows_the_job_and_the_canvas_is_not_blank(browser, service):
+    job = service.submit("dam_break_2d", **{"numerics.end_time": 0.3, "numerics.output_interval": 0.02})
+    service.wait(job["id"], timeout=300)
+    page = open_viewer(browser, service)
+    try:
+        choose(page, "run", f"{job['id']} dam_break_2d (succeeded)")
+        wait_for_text(page, "frame 16/16")
+        time.sleep(1.5)
+        assert coloured(scene_pixels(page)) > 0.005      # the liquid is drawn (orange), not a blank canvas
+    finally:
+        page.close()
+
+
+def test_replay_moves_the_scene_when_the_slider_moves(browser, service):
+    job = service.submit("dam_break_2d", **{"numerics.end_time": 0.3, "numerics.output_interval": 0.02})
+    service.wait(job["id"], timeout=300)
+    page = open_viewer(browser, service)
+    try:
+        choose(page, "run", f"{job['id']} dam_break_2d (succeeded)")
+        wait_for_text(page, "frame 16/16")
+        slider = page.get_by_role("slider")
+        slider.focus()
+        slider.press("Home")
+        wait_for_text(page, "frame 1/16")
+        time.sleep(1.5)
+        first = scene_pixels(page)
+        slider.press("End")
+        wait_for_text(page, "frame 16/16")
+        time.sleep(1.5)
+        last = scene_pixels(page)
+        changed = float((np.abs(first - last).sum(axis=2) > 90).mean())
+        assert changed > 0.005, changed        # the column has collapsed: the picture is another one
+    finally:
+        page.close()
+
+
+def test_a_drop_event_appears_in_the_list(browser, service):
+    status, job = service.call("POST", "/jobs", {"spec": DRIP})
+    assert status == 201
+    page = open_viewer(browser, service)
+    try:
+        service.wait(job["id"], states=("running", "succeeded"), timeout=120)
+        choose(page, "run", next(label for label in _labels(service) if label.startswith(job["id"])))
+        wait_for_text(page, "drop detached", timeout=180)       # the notification
+        page.get_by_role("tab", name="Drops").click()
+        wait_for_text(page, "volume (m^3)")
+        assert page.get_by_role("cell", name="1", exact=True).count() >= 1
+    finally:
+        page.close()
+
+
+def test_a_job_submitted_from_the_form_appears_and_produces_frames(browser, service):
+    page = open_viewer(browser, service)
+    try:
+        page.get_by_role("tab", name="Submit").click()
+        wait_for_text(page, "estimated run time")
+        page.get_by_role("button", name="submit").click()
+        wait_for_text(page, "queued as job", timeout=60)
+        job_id = page.get_by_text("queued as job").first.inner_text().split()[-1]
+        page.get_by_role("tab", name="Runs").click()
+        page.locator(f"input[type=hidden][value^='{job_id}']").wait_for(state="attached", timeout=30_000)
+        page.get_by_text("frame 2/").first.wait_for(timeout=240_000)      # frames arrive as they are written
+    finally:
+        page.close()
+    service.call("POST", f"/jobs/{job_id}/cancel")
+    service.wait(job_id, timeout=120)
+
+
+def test_bad_form_values_get_the_api_message(browser, service):
+    page = open_viewer(browser, service)
+    try:
+        page.get_by_role("tab", name="Submit").click()
+        field = page.get_by_label("tube outer diameter (m)")
+        field.fill("0.0004")          # thinner than the bore
+        field.press("Tab")
+        time.sleep(0.5)
+        page.get_by_role("button", name="submit").click()
+        wait_for_text(page, "refused", timeout=30)
+        wait_for_text(page, "outer_diameter")
+    finally:
+        page.close()
+
+
+def test_two_browsers_keep_their_own_view(browser, service):
+    first, second = open_viewer(browser, service), open_viewer(browser, service)
+    try:
+        choose(first, "colour by", "speed")
+        wait_for_text(first, "m/s")
+        time.sleep(1.0)
+        assert second.locator("input[type=hidden][value=phase]").count() == 1
+        assert first.locator("input[type=hidden][value=speed]").count() == 1
+    finally:
+        first.close()
+        second.close()
+
+
+def _labels(service):
+    jobs = service.call("GET", "/jobs?limit=200")[1]["items"]
+    return [f"{j['id']} {j['case']} ({j['state']})" for j in jobs]
