@@ -1,7 +1,7 @@
 """The browser viewer (viser): follow a running job, replay a finished one, compare, submit. See docs/viewer.md.
 
 Every browser that connects gets its own :class:`ClientView`: its own chosen run, colouring, replay position
-and camera, and its own update thread. The thread shows only the newest frame at each tick (10 per second),
+and camera, and its own update thread. The thread shows only the newest frame at each tick (20 per second),
 and viser replaces a not-yet-sent update of a scene node by the newer one, so a slow browser gets the latest
 frame rather than a backlog. Runs come from the job store (``droplab serve``) or from one file
 (``droplab view RESULT.h5``); submissions go through the REST API, so the form's refusals are the API's.
@@ -20,7 +20,7 @@ from web import export
 from web.colours import MODES, WALL_COLOUR, colours, liquid_mask, points3
 from web.follow import FollowedFile
 
-TICK_S = 0.1
+TICK_S = 0.05
 PRESETS = {   # resolution presets of the submit form: spacing (m), dimension, simulated time (s)
     "quick": {"dimension": 2, "l0": 1.25e-4, "end_time": 1.5},
     "standard": {"dimension": 3, "l0": 1.0 / 6.0 * 1e-3, "end_time": 1.0},
