@@ -12,6 +12,7 @@ import threading
 import time
 import traceback
 
+from engine.io import checkpoint
 from engine.simulate import Observer
 from engine.spec import SpecError
 from engine.spec.loading import validate_case
@@ -25,11 +26,12 @@ def worker_name() -> str:
 
 
 class JobReporter(Observer):
-    """Progress, events and the cancel flag between the time loop and the store."""
+    """Progress, events and the stop flag (a cancel, or the job given to another worker) between the time loop
+    and the store."""
 
-    def __init__(self, store, job_id):
-        self.store, self.job_id = store, job_id
-        self.cancel = False
+    def __init__(self, store, job_id, worker):
+        self.store, self.job_id, self.worker = store, job_id, worker
+        self.stop = False
         self.last_report = 0.0
 
     def on_start(self, sim):
@@ -58,12 +60,13 @@ class JobReporter(Observer):
         done = (sim.t - self.start_t) / self.end
         rate = (sim.steps - self.start_steps) / elapsed if elapsed > 0 else None
         eta = elapsed * (1 - fraction) / done if done > 0 else None
-        self.cancel |= self.store.report_progress(self.job_id, progress=fraction, sim_time_s=float(sim.t),
-                                                  steps=int(sim.steps), steps_per_s=rate, eta_s=eta)
+        self.stop |= self.store.report_progress(self.job_id, self.worker, progress=fraction,
+                                                sim_time_s=float(sim.t), steps=int(sim.steps), steps_per_s=rate,
+                                                eta_s=eta)
 
 
 class Heartbeat(threading.Thread):
-    """Keeps the job's heartbeat fresh while numba compiles or a long step runs; reads the cancel flag too."""
+    """Keeps the job's heartbeat fresh while numba compiles or a long step runs; reads the stop flag too."""
 
     def __init__(self, store, job_id, reporter):
         super().__init__(daemon=True, name=f"heartbeat-{job_id}")
@@ -73,7 +76,7 @@ class Heartbeat(threading.Thread):
     def run(self):
         while not self.done.wait(HEARTBEAT_S):
             try:
-                self.reporter.cancel |= self.store.report_progress(self.job_id)
+                self.reporter.stop |= self.store.report_progress(self.job_id, self.reporter.worker)
             except Exception:       # a locked or briefly unreachable store: try again at the next beat
                 pass
 
@@ -92,48 +95,56 @@ def _run(store, job, log, shutdown):
     from engine.runner import run_case
     from server.cli import ProgressBar      # the CLI's progress lines are the job's log
 
-    job_id = job["id"]
+    job_id, worker = job["id"], job["worker"]
     stamp = time.strftime("%Y-%m-%d %H:%M:%S")
-    log.write(f"{stamp} job {job_id} attempt {job['attempts']} on {worker_name()}\n")
+    log.write(f"{stamp} job {job_id} attempt {job['attempts']} on {worker}\n")
     try:
         case = validate_case(job["spec"])
     except SpecError as error:      # the stored spec was valid when submitted: only a code change can do this
         reason = "the stored spec no longer validates: " + "; ".join(error.lines)
         log.write(reason + "\n")
-        store.finish(job_id, "failed", reason)
+        store.finish(job_id, "failed", reason, worker=worker)
         return "failed"
-    reporter = JobReporter(store, job_id)
+    output = store.result_path(job_id)
+    saved = checkpoint.read(output) if output.exists() else None
+    if saved is not None:       # the events after the checkpoint come again
+        store.keep_events(job_id, saved.counts["events"])
+        log.write(f"resuming from the checkpoint at t = {saved.time:.6g} s\n")
+    reporter = JobReporter(store, job_id, worker)
     heartbeat = Heartbeat(store, job_id, reporter)
     heartbeat.start()
-    output = store.result_path(job_id)
     try:
         outcome = run_case(case, output, [reporter, ProgressBar(stream=log)],
-                           stop_requested=lambda: reporter.cancel or shutdown(), resume=output.exists())
+                           stop_requested=lambda: reporter.stop or shutdown(), resume=saved is not None)
     except OSError as error:
         reason = f"cannot write the result file: {error.strerror or error} ({error.filename or output.name})"
         log.write(reason + "\n")
-        store.finish(job_id, "failed", reason)
+        store.finish(job_id, "failed", reason, worker=worker)
         return "failed"
     except Exception as error:      # a bug: the job fails with its reason, the worker lives on
         log.write(traceback.format_exc())
         reason = f"internal error: {type(error).__name__}: {error}"
-        store.finish(job_id, "failed", reason)
+        store.finish(job_id, "failed", reason, worker=worker)
         return "failed"
     finally:
         heartbeat.done.set()
         heartbeat.join()
     summary = outcome.summary
-    store.report_progress(job_id, sim_time_s=float(summary["sim_time_s"]), steps=int(summary["steps"]))
+    store.report_progress(job_id, worker, sim_time_s=float(summary["sim_time_s"]), steps=int(summary["steps"]))
+    now = store.get(job_id)
     if outcome.status == "completed":
         state, reason = "succeeded", outcome.reason
     elif outcome.status == "failed":
         state, reason = "failed", outcome.reason
-    elif reporter.cancel:
+    elif now is not None and now["cancel_requested"]:
         state, reason = "cancelled", f"cancelled at t = {summary['sim_time_s']:.4g} s"
-    else:
+    elif shutdown():
         state, reason = "queued", f"the service stopped at t = {summary['sim_time_s']:.4g} s; it resumes from there"
         summary = None
-    store.finish(job_id, state, reason, summary)
+    else:
+        log.write(f"job {job_id} was given to another worker; this one ({worker}) stopped\n")
+        return "lost"
+    store.finish(job_id, state, reason, summary, worker=worker)
     log.write(f"{time.strftime('%Y-%m-%d %H:%M:%S')} job {job_id} {state}{': ' + reason if reason else ''}\n")
     return state
 

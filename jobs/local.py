@@ -47,8 +47,8 @@ class LocalBackend:
         """Workers find queued jobs themselves."""
 
     def owns(self, worker) -> bool:
-        """Whether ``worker`` (host:pid) is one of the processes this backend started and watches."""
-        return worker in {f"{self.host}:{process.pid}" for process in self.processes}
+        """Whether ``worker`` (host:pid) is a live process that this backend started and watches."""
+        return worker in {f"{self.host}:{p.pid}" for p in self.processes if p.poll() is None}
 
     def stop(self, grace_s=60.0):
         """Ask every worker to checkpoint and stop; kill those that do not within ``grace_s``."""
@@ -74,15 +74,28 @@ class LocalBackend:
 
     def _watch(self):
         while not self.stopping.wait(POLL_S):
-            for index, process in enumerate(self.processes):
-                code = process.poll()
-                if code is None or self.stopping.is_set():
-                    continue
-                how = f"killed by {signal.Signals(-code).name}" if code < 0 else f"exited with code {code}"
-                for job in self.store.running():
-                    if job["worker"] == f"{self.host}:{process.pid}":
-                        self.on_lost(job, f"its worker process (pid {process.pid}) was {how}")
-                self.processes[index] = self._spawn()
+            try:
+                self._replace_dead_workers()
+            except Exception:       # a busy store: the next round sees the same dead worker again
+                pass
+
+    def _replace_dead_workers(self):
+        for index, process in enumerate(self.processes):
+            code = process.poll()
+            if code is None or self.stopping.is_set():
+                continue
+            how = f"killed by {_signal_name(-code)}" if code < 0 else f"exited with code {code}"
+            for job in self.store.running():
+                if job["worker"] == f"{self.host}:{process.pid}":
+                    self.on_lost(job, f"its worker process (pid {process.pid}) was {how}")
+            self.processes[index] = self._spawn()
+
+
+def _signal_name(number):
+    try:
+        return signal.Signals(number).name
+    except ValueError:
+        return f"signal {number}"
 
 
 def worker_loop(data_dir):
@@ -90,7 +103,9 @@ def worker_loop(data_dir):
     store = JobStore(data_dir)
     stop = threading.Event()
     signal.signal(signal.SIGTERM, lambda *_: stop.set())
-    signal.signal(signal.SIGINT, lambda *_: stop.set())     # Ctrl-C of `droplab serve` reaches the whole group
+    # Ctrl-C of `droplab serve` reaches the whole group: the service stops its workers itself (SIGTERM), so
+    # that none of them exits before the service knows it is stopping
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
     service = int(os.environ.get("DROPLAB_SERVICE_PID", "0"))
     me = worker_name()
     while not stop.is_set():

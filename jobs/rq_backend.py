@@ -8,6 +8,7 @@ kernels stay warm from one job to the next, and the store's heartbeat detects a 
 SIGTERM (or Ctrl-C) to a worker makes its job write a checkpoint and go back in the queue, then the worker
 exits; the job resumes on whichever worker takes it next.
 """
+import os
 import threading
 
 from jobs.execute import run_job, worker_name
@@ -48,13 +49,14 @@ class RQBackend:
 
 
 def enqueue(queue, store, url, job_id):
-    queue.enqueue(run_queued_job, job_id, str(store.data_dir), url, job_timeout=-1, result_ttl=3600,
+    queue.enqueue(run_queued_job, job_id, str(store.data_dir.resolve()), url, job_timeout=-1, result_ttl=3600,
                   failure_ttl=7 * 86400, description=f"droplab job {job_id}")
 
 
 def run_queued_job(job_id, data_dir, url):
-    """The RQ job: claim the stored job (skip it if it is no longer queued: cancelled, or taken) and run it."""
-    store = JobStore(data_dir)
+    """The RQ job: claim the stored job (skip it if it is no longer queued: cancelled, or taken) and run it.
+    A worker started with its own data folder (where the shared one is mounted on its machine) uses that."""
+    store = JobStore(os.environ.get("DROPLAB_DATA") or data_dir)
     job = store.claim(worker_name(), job_id)
     if job is None:
         return "skipped"

@@ -13,7 +13,9 @@ Recovery policies (what happens to a job when something under it stops):
 - A worker dies while the service runs (its process ends, or its heartbeat stops for
   ``heartbeat_timeout_s``): that counts as a failed attempt. The job is re-queued to resume from its
   checkpoint while it has had fewer than ``max_attempts`` attempts, else it ends ``failed`` with the reason.
-  The default, one attempt, fails it: the job itself may be what killed the worker (memory).
+  The default, one attempt, fails it: the job itself may be what killed the worker (memory). Every time a
+  worker takes the job counts as an attempt, resumes after a service restart included.
+- A job whose cancel was asked for ends ``cancelled`` whatever happens to its worker.
 """
 import os
 import socket
@@ -119,14 +121,17 @@ class JobService:
         """Re-queue the running jobs that lost their worker with the previous service (see the module); those
         whose worker still lives are watched, and follow the same policy if it dies later."""
         self.inherited = set()
+        host = socket.gethostname()
         for job in self.store.running():
             if self.worker_gone(job):
                 self._requeue_after_restart(job)
-            else:
+            elif (job["worker"] or "").rpartition(":")[0] == host:     # a local worker of the last service
                 self.inherited.add(job["id"])
 
     def _requeue_after_restart(self, job):
-        if job["attempts"] >= RESTART_LIMIT:
+        if job["cancel_requested"]:
+            self.store.finish(job["id"], "cancelled", "cancelled; its worker stopped with the service")
+        elif job["attempts"] >= RESTART_LIMIT:
             self.store.finish(job["id"], "failed", f"gave up after {job['attempts']} attempts that each ended "
                               "with the service")
         elif self.store.finish(job["id"], "queued", "re-queued at a restart of the service; it resumes from its "
@@ -160,7 +165,9 @@ class JobService:
     def worker_lost(self, job, what):
         """A job whose worker died: retried from its checkpoint while attempts remain, else failed."""
         where = f"at t = {job['sim_time_s']:.4g} s"
-        if job["attempts"] < self.settings.max_attempts:
+        if job["cancel_requested"]:
+            self.store.finish(job["id"], "cancelled", f"cancelled; {what} {where}")
+        elif job["attempts"] < self.settings.max_attempts:
             if self.store.finish(job["id"], "queued", f"{what} {where}; re-queued to resume from its checkpoint "
                                  f"(attempt {job['attempts'] + 1} of {self.settings.max_attempts})"):
                 self.backend.submit(job["id"])
@@ -172,7 +179,12 @@ class JobService:
     def submit(self, case, comparison_id=None, variant=None) -> dict:
         self.check_limits(case)
         job = self.store.submit(case, comparison_id, variant)
-        self.backend.submit(job["id"])
+        try:
+            self.backend.submit(job["id"])
+        except Exception as error:       # the queue's server is down: the job must not wait for nothing
+            self.store.request_cancel(job["id"])
+            raise Refused(503, f"the queue did not take the job ({type(error).__name__}: {error}); it was "
+                          "cancelled, submit it again when the queue is back") from None
         return job
 
     def check_limits(self, case, extra_jobs=1):

@@ -1,7 +1,9 @@
 """The job store: one SQLite file in the data folder holding jobs, their events, user materials and comparisons.
 
 Every process of the service (the API, the local workers, RQ workers on machines that share the data folder)
-opens the same file; each call is one short transaction, so no process ever sees a half-written job.
+opens the same file; each call is one short transaction (``BEGIN IMMEDIATE`` where it changes several rows),
+so no process ever sees a half-written job. A worker's updates name the worker: once a job has been given to
+another worker (its first one was judged lost), the first one's updates change nothing and tell it to stop.
 Time stamps are Unix seconds (UTC). A job's life: ``queued -> running -> succeeded | failed | cancelled``,
 and ``running -> queued`` again when the service stops under it (it then resumes from its last checkpoint).
 """
@@ -98,11 +100,11 @@ class JobStore:
     def log_path(self, job_id) -> Path:
         return self.logs_dir / f"{job_id}.log"
 
-    def _connect(self):
+    def _connect(self, transaction=False):
         db = sqlite3.connect(self.path, timeout=30.0, isolation_level=None)
         db.row_factory = sqlite3.Row
         db.execute("PRAGMA busy_timeout = 30000")
-        return _Closing(db)
+        return _Closing(db, transaction)
 
     # ---- jobs -----------------------------------------------------------------------------------
     def submit(self, case, comparison_id=None, variant=None) -> dict:
@@ -156,20 +158,22 @@ class JobStore:
                                  (worker, now, now, now, job_id)).fetchone()
         return _job(row) if row else None
 
-    def report_progress(self, job_id, **values) -> bool:
-        """Store progress figures and the heartbeat; returns whether a cancel has been asked for."""
+    def report_progress(self, job_id, worker, **values) -> bool:
+        """Store progress figures and the heartbeat of ``worker``'s job; returns whether the worker must stop
+        (a cancel was asked for, or the job is no longer running on this worker)."""
         assert set(values) <= set(_PROGRESS_FIELDS), values
         now = time.time()
         sets = ", ".join(f"{name} = ?" for name in values)
         with self._connect() as db:
             row = db.execute(f"UPDATE jobs SET {sets}{', ' if sets else ''}heartbeat = ?, updated = ? WHERE id = ? "
-                             "RETURNING cancel_requested", (*values.values(), now, now, job_id)).fetchone()
-        return bool(row and row[0])
+                             "AND state = 'running' AND worker = ? RETURNING cancel_requested",
+                             (*values.values(), now, now, job_id, worker)).fetchone()
+        return row is None or bool(row[0])
 
     def add_event(self, job_id, event: dict):
-        with self._connect() as db:
-            db.execute("INSERT INTO events (job_id, seq, event) VALUES (?, (SELECT COUNT(*) FROM events WHERE "
-                       "job_id = ?), ?)", (job_id, job_id, json.dumps(event)))
+        with self._connect(transaction=True) as db:
+            db.execute("INSERT INTO events (job_id, seq, event) VALUES (?, (SELECT COALESCE(MAX(seq), -1) + 1 "
+                       "FROM events WHERE job_id = ?), ?)", (job_id, job_id, json.dumps(event)))
             if event.get("kind") == "detachment":
                 db.execute("UPDATE jobs SET drops = drops + 1 WHERE id = ?", (job_id,))
 
@@ -180,17 +184,16 @@ class JobStore:
                               (job_id, after)).fetchall()
         return [{"seq": row["seq"], **json.loads(row["event"])} for row in rows]
 
-    def drop_events_after(self, job_id, time_s):
-        """Forget events later than ``time_s`` (a resumed job replays them from its checkpoint)."""
-        with self._connect() as db:
-            for row in db.execute("SELECT seq, event FROM events WHERE job_id = ?", (job_id,)).fetchall():
-                if json.loads(row["event"])["time_s"] > time_s:
-                    db.execute("DELETE FROM events WHERE job_id = ? AND seq = ?", (job_id, row["seq"]))
+    def keep_events(self, job_id, count):
+        """Keep a job's first ``count`` events (those before the checkpoint a resumed run starts from)."""
+        with self._connect(transaction=True) as db:
+            db.execute("DELETE FROM events WHERE job_id = ? AND seq >= ?", (job_id, count))
             db.execute("UPDATE jobs SET drops = (SELECT COUNT(*) FROM events WHERE job_id = ? AND "
                        "json_extract(event, '$.kind') = 'detachment') WHERE id = ?", (job_id, job_id))
 
-    def finish(self, job_id, state, reason="", summary=None, only_if_running=True):
-        """Give a job its final state (or ``queued`` to run it again); False if it was not running."""
+    def finish(self, job_id, state, reason="", summary=None, worker=None):
+        """Give a running job its final state (or ``queued`` to run it again); False if it was not running
+        (or, with ``worker``, not running on that worker)."""
         assert state in STATES
         now = time.time()
         final = state in FINAL_STATES
@@ -199,15 +202,15 @@ class JobStore:
                 "UPDATE jobs SET state = ?, reason = ?, summary = COALESCE(?, summary), updated = ?, "
                 "finished = CASE WHEN ? THEN ? ELSE NULL END, worker = CASE WHEN ? THEN worker ELSE NULL END, "
                 "progress = CASE WHEN ? = 'succeeded' THEN 1.0 ELSE progress END "
-                f"WHERE id = ?{' AND state = ' + repr('running') if only_if_running else ''}",
+                "WHERE id = ? AND state = 'running' AND (? IS NULL OR worker = ?)",
                 (state, reason, None if summary is None else json.dumps(summary), now, final, now, final, state,
-                 job_id))
+                 job_id, worker, worker))
         return cursor.rowcount == 1
 
     def request_cancel(self, job_id) -> dict | None:
         """Cancel a queued job at once; ask a running one to stop (its worker ends it within an output interval)."""
         now = time.time()
-        with self._connect() as db:
+        with self._connect(transaction=True) as db:
             db.execute("UPDATE jobs SET state = 'cancelled', reason = 'cancelled before it started', "
                        "finished = ?, updated = ? WHERE id = ? AND state = 'queued'", (now, now, job_id))
             db.execute("UPDATE jobs SET cancel_requested = 1, updated = ? WHERE id = ? AND state = 'running'",
@@ -215,7 +218,7 @@ class JobStore:
         return self.get(job_id)
 
     def delete(self, job_id):
-        with self._connect() as db:
+        with self._connect(transaction=True) as db:
             db.execute("DELETE FROM events WHERE job_id = ?", (job_id,))
             db.execute("DELETE FROM jobs WHERE id = ?", (job_id,))
 
@@ -252,16 +255,23 @@ class JobStore:
 
 
 class _Closing:
-    """``with`` for a connection that also closes it (sqlite3's own context manager only commits)."""
+    """``with`` for a connection that also closes it (sqlite3's own context manager only commits); with
+    ``transaction``, the block is one transaction, committed at its end or rolled back on an error."""
 
-    def __init__(self, db):
-        self.db = db
+    def __init__(self, db, transaction):
+        self.db, self.transaction = db, transaction
 
     def __enter__(self):
+        if self.transaction:
+            self.db.execute("BEGIN IMMEDIATE")
         return self.db
 
-    def __exit__(self, *exc):
-        self.db.close()
+    def __exit__(self, kind, error, trace):
+        try:
+            if self.transaction:
+                self.db.execute("COMMIT" if kind is None else "ROLLBACK")
+        finally:
+            self.db.close()
 
 
 def _job(row) -> dict:

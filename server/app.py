@@ -11,6 +11,7 @@ import hmac
 import io
 import json
 import os
+import sqlite3
 from contextlib import asynccontextmanager
 from importlib.metadata import PackageNotFoundError, version
 from typing import Any
@@ -32,7 +33,7 @@ from server.models import (CaseKindOut, CaseOut, ComparisonIn, ComparisonOut, Co
                            ServiceInfo)
 
 MAX_BODY_BYTES = 1 << 20
-ERRORS = {status: {"model": ErrorResponse} for status in (400, 401, 404, 409, 413, 422, 429)}
+ERRORS = {status: {"model": ErrorResponse} for status in (400, 401, 404, 409, 413, 422, 429, 503)}
 
 
 class ApiError(Exception):
@@ -174,12 +175,20 @@ def create_app(settings: Settings | None = None, start_service=True) -> FastAPI:
         except SpecError as error:
             raise ApiError(422, "invalid spec", f"the spec{where} is not valid", _spec_problems(error)) from None
 
+    def refused(error: Refused):
+        return ApiError(error.status, "refused", error.message, [{"field": error.field, "message": error.message}])
+
     def check_limits(case, count=1):
         try:
             service.check_limits(case, count)
-        except Refused as refused:
-            raise ApiError(refused.status, "refused", refused.message,
-                           [{"field": refused.field, "message": refused.message}]) from None
+        except Refused as error:
+            raise refused(error) from None
+
+    def submit_case(case, comparison_id=None, variant=None):
+        try:
+            return service.submit(case, comparison_id, variant)
+        except Refused as error:        # the queue filled up since the check, or its server is down
+            raise refused(error) from None
 
     def job_or_404(job_id):
         job = store.get(job_id)
@@ -194,7 +203,8 @@ def create_app(settings: Settings | None = None, start_service=True) -> FastAPI:
     # ---- service --------------------------------------------------------------------------------
     @app.get("/", response_model=ServiceInfo, tags=["service"], summary="What this service is running")
     def info():
-        return ServiceInfo(version=_version(), backend=service.backend.name, workers=settings.workers,
+        return ServiceInfo(version=_version(), backend=service.backend.name,
+                           workers=settings.workers if service.backend.name == "local" else 0,
                            data_dir=str(settings.data_dir), queued=store.count("queued"),
                            running=store.count("running"))
 
@@ -231,13 +241,17 @@ def create_app(settings: Settings | None = None, start_service=True) -> FastAPI:
                            [{"field": None, "message": line} for line in problems])
         try:
             store.add_material(key, material.kind, data)
-        except Exception:
+        except sqlite3.IntegrityError:
             raise ApiError(409, "exists", f"a user material {key!r} exists; delete it first") from None
         return next(m for m in list_materials() if m.key == key and m.kind == material.kind)
 
     @app.delete("/materials/{key:path}", status_code=204, tags=["materials"], responses=ERRORS,
                 dependencies=guarded, summary="Remove a material that was added over the API")
     def delete_material(key: str):
+        users = [_pair_key_of(m) for m in store.materials() if m["kind"] not in ("liquid", "solid")
+                 and key in _pair_key_of(m).split("/")]
+        if users:
+            raise ApiError(409, "in use", f"user pair energies name {key!r}: delete {', '.join(users)} first")
         if not store.delete_material(key):
             raise ApiError(404, "unknown material", f"no user material {key!r} (shipped ones cannot be removed)")
         return Response(status_code=204)
@@ -281,7 +295,7 @@ def create_app(settings: Settings | None = None, start_service=True) -> FastAPI:
         data = case_data(body.case) if body.case is not None else copy.deepcopy(body.spec)
         case = build_case(data, body.overrides, library())
         check_limits(case)
-        return job_out(service.submit(case), detail=True)
+        return job_out(submit_case(case), detail=True)
 
     @app.get("/jobs", response_model=JobList, tags=["jobs"], responses=ERRORS, summary="Jobs, newest first")
     def list_jobs(state: JobState | None = None, kind: str | None = Query(None, max_length=64),
@@ -326,7 +340,7 @@ def create_app(settings: Settings | None = None, start_service=True) -> FastAPI:
                                                              "(JSON data), 'state' at each change, 'end' last"}},
              summary="Drop events and state changes as they happen (server-sent events)")
     async def event_stream(job_id: str, request: Request, after: int = Query(-1, ge=-1)):
-        job_or_404(job_id)
+        await run_in_threadpool(job_or_404, job_id)
 
         async def stream():
             seen, last_state = after, None
@@ -387,7 +401,7 @@ def create_app(settings: Settings | None = None, start_service=True) -> FastAPI:
             check_limits(case, len(cases))
         comparison_id = store.add_comparison(body.case, body.field)
         for value, case in zip(body.values, cases):
-            service.submit(case, comparison_id, str(value))
+            submit_case(case, comparison_id, str(value))
         return comparison(comparison_id)
 
     @app.get("/comparisons/{comparison_id}", response_model=ComparisonOut, tags=["comparisons"], responses=ERRORS,

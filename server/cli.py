@@ -231,8 +231,13 @@ def command_serve(args):
 
     app = create_app(settings)
     store = app.state.service.store
+    from jobs.service import Refused
     for case in submissions:
-        job = app.state.service.submit(case)
+        try:
+            job = app.state.service.submit(case)
+        except Refused as error:
+            print(f"droplab: --submit {case.name}: {error.message}", file=sys.stderr)
+            return EXIT_BAD_INPUT
         print(f"droplab: queued {case.name} as job {job['id']}", file=sys.stderr)
     base = f"http://{args.host}:{args.port}"
     viewer = None

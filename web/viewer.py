@@ -7,6 +7,7 @@ frame rather than a backlog. Runs come from the job store (``droplab serve``) or
 (``droplab view RESULT.h5``); submissions go through the REST API, so the form's refusals are the API's.
 """
 import json
+import os
 import threading
 import time
 import urllib.error
@@ -41,8 +42,8 @@ class Runs:
         """[(run id, label, result path)] newest first."""
         if self.single_file is not None:
             return [("file", self.single_file.name, self.single_file)]
-        jobs, _ = self.store.query(limit=200)
-        return [(j["id"], f"{j['id']} {j['case_name']} ({j['state']})", self.store.result_path(j["id"])) for j in jobs]
+        jobs, _ = self.store.query(limit=200)      # labels never change: the state is shown beside
+        return [(j["id"], f"{j['id']} {j['case_name']}", self.store.result_path(j["id"])) for j in jobs]
 
     def job(self, run_id):
         return None if self.store is None or run_id == "file" else self.store.get(run_id)
@@ -71,11 +72,11 @@ class Viewer:
     def _disconnect(self, client):
         view = self.views.pop(client.client_id, None)
         if view is not None:
-            view.stop.set()
+            view.close()
 
     def close(self):
         for view in list(self.views.values()):
-            view.stop.set()
+            view.close()
         self.server.stop()
 
 
@@ -91,6 +92,7 @@ class ClientView:
         self.run_id = None
         self.shown = None           # (run id, frame index, colour mode) on screen
         self.frame_index = 0
+        self.play_position = 0.0    # frames, fractional: 0.5x advances a frame every other tick
         self.playing = False
         self.events_seen = 0
         self.markers = []
@@ -102,6 +104,13 @@ class ClientView:
         client.camera.on_update(lambda _: self.camera_ready.set())
         self._build_gui()
         threading.Thread(target=self._loop, daemon=True, name=f"view-{client.client_id}").start()
+
+    def close(self):
+        self.stop.set()
+        with self.lock:
+            for followed in (self.file, self.second):
+                if followed is not None:
+                    followed.close()
 
     # ---- GUI ----------------------------------------------------------------------------------------
     def _build_gui(self):
@@ -184,6 +193,8 @@ class ClientView:
     def _choose_beside(self):
         label = self.beside_menu.value
         with self.lock:
+            if self.second is not None:
+                self.second.close()
             self.second = None
             for run_id, run_label, path in self.runs.list():
                 if run_label == label:
@@ -201,6 +212,7 @@ class ClientView:
         self.playing = not self.playing
         if self.playing:
             self.follow.value = False
+            self.play_position = float(self.frame_index)
 
     def _redraw(self):
         self.shown = None
@@ -249,9 +261,10 @@ class ClientView:
             self.slider.max = max(1, count - 1)
         if self.follow.value:
             self.frame_index = count - 1
-        elif self.playing:
-            step = {"0.5x": 0.5, "1x": 1, "2x": 2, "4x": 4}[self.speed.value]
-            self.frame_index = min(count - 1, int(self.frame_index + max(1, step)))
+        elif self.playing:      # 1x: five frames a second (a tick is 0.05 s)
+            step = {"0.5x": 0.125, "1x": 0.25, "2x": 0.5, "4x": 1.0}[self.speed.value]
+            self.play_position = min(count - 1.0, self.play_position + step)
+            self.frame_index = int(self.play_position)
             if self.frame_index == count - 1:
                 self.playing = False
         self.frame_index = min(self.frame_index, count - 1)
@@ -446,9 +459,12 @@ def _duration(seconds):
 
 
 def _call(base, method, path, body=None):
+    """A call to the service's REST API, with its token when one is set (DROPLAB_TOKEN)."""
+    headers = {"Content-Type": "application/json"}
+    if os.environ.get("DROPLAB_TOKEN"):
+        headers["Authorization"] = f"Bearer {os.environ['DROPLAB_TOKEN']}"
     request = urllib.request.Request(base + path, method=method,
-                                     data=None if body is None else json.dumps(body).encode(),
-                                     headers={"Content-Type": "application/json"})
+                                     data=None if body is None else json.dumps(body).encode(), headers=headers)
     try:
         with urllib.request.urlopen(request, timeout=30) as response:
             return response.status, json.loads(response.read() or b"null")

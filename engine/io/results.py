@@ -73,13 +73,14 @@ class ResultWriter:
     # observer interface
     def on_start(self, sim):
         if self.resume is not None:
-            _rewrite(self.path)
-            f = self.file = h5py.File(self.path, "r+", libver="latest")
+            fresh = _copy(self.path)
+            f = self.file = h5py.File(fresh, "r+", libver="latest")
             checkpoint.truncate(f, self.resume)
             f.attrs.update({"status": "running", "status_reason": ""})
             f.attrs["resumed"] = int(f.attrs.get("resumed", 0)) + 1
             self._last_frame_time = self.resume.time
             f.swmr_mode = True
+            os.replace(fresh, self.path)    # only now: a reader that opens it never holds up the writer
             return
         self.path.parent.mkdir(parents=True, exist_ok=True)
         f = self.file = h5py.File(self.path, "w", libver="latest")
@@ -172,15 +173,15 @@ class ResultWriter:
             values.clear()
 
 
-def _rewrite(path):
-    """Copy a result file into a fresh one in its place. A writer that was killed leaves the file marked as
-    open for writing, and HDF5 opens such a file only for reading; the copy is a clean file to append to."""
+def _copy(path):
+    """Copy a result file into a fresh one beside it, to resume into. A writer that was killed leaves the file
+    marked as open for writing, and HDF5 opens such a file only for reading; the copy is a clean file."""
     fresh = path.with_name(path.name + ".resume")
     with h5py.File(path, "r", libver="latest", swmr=True) as old, h5py.File(fresh, "w", libver="latest") as new:
         for name in old:
             old.copy(old[name], new, name=name)
         new.attrs.update(old.attrs)
-    os.replace(fresh, path)
+    return fresh
 
 
 class ResultFile:

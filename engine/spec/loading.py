@@ -97,7 +97,7 @@ def validate_case(data: dict):
     if not isinstance(data, dict):
         raise SpecError(["the case must be a mapping of fields"])
     kind = data.get("kind")
-    if kind not in CASE_KINDS:
+    if not isinstance(kind, str) or kind not in CASE_KINDS:
         raise SpecError([f"kind: {kind!r} is not a case kind (allowed: {', '.join(CASE_KINDS)})"])
     try:
         return CaseSpec.model_validate(data).root

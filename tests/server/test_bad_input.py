@@ -25,6 +25,7 @@ BAD = [
     ("unknown field in a spec", "POST", "/jobs", {"spec": {**GOOD_SPEC, "colour": "red"}}, 422, "colour",
      "unknown field"),
     ("unknown kind", "POST", "/jobs", {"spec": {**GOOD_SPEC, "kind": "volcano"}}, 422, "kind", "not a case kind"),
+    ("kind not a string", "POST", "/jobs", {"spec": {**GOOD_SPEC, "kind": []}}, 422, "kind", "not a case kind"),
     ("unknown material", "POST", "/jobs", {"spec": {**GOOD_SPEC, "liquid": "mercury"}}, 422, "liquid",
      "not in the materials library"),
     ("negative viscosity inline", "POST", "/jobs",

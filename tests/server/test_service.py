@@ -90,6 +90,8 @@ def test_comparison_of_three_materials_gives_one_row_each(serve):
                  {"kind": "liquid_liquid", "liquids": ["test_oil", "water"], "energy": 0.02}):
         status, answer = server.call("POST", "/materials", body)
         assert status == 201, answer
+    status, answer = server.call("DELETE", "/materials/test_oil")
+    assert status == 409 and "ptfe_catheter/test_oil" in answer["error"]["detail"]     # its pairs name it
     status, materials = server.call("GET", "/materials")
     assert {"key": "test_oil", "origin": "user"}.items() <= next(m for m in materials if m["key"] == "test_oil").items()
     body = {"case": "catheter_preview_2d", "overrides": {"numerics.end_time": 0.002, "numerics.output_interval": 0.001},

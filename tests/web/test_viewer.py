@@ -70,7 +70,7 @@ def test_the_page_loads_shows_the_job_and_the_canvas_is_not_blank(browser, servi
     service.wait(job["id"], timeout=300)
     page = open_viewer(browser, service)
     try:
-        choose(page, "run", f"{job['id']} dam_break_2d (succeeded)")
+        choose(page, "run", f"{job['id']} dam_break_2d")
         wait_for_text(page, "frame 16/16")
         time.sleep(1.5)
         assert coloured(scene_pixels(page)) > 0.005      # the liquid is drawn (orange), not a blank canvas
@@ -83,7 +83,7 @@ def test_replay_moves_the_scene_when_the_slider_moves(browser, service):
     service.wait(job["id"], timeout=300)
     page = open_viewer(browser, service)
     try:
-        choose(page, "run", f"{job['id']} dam_break_2d (succeeded)")
+        choose(page, "run", f"{job['id']} dam_break_2d")
         wait_for_text(page, "frame 16/16")
         slider = page.get_by_role("slider")
         slider.focus()
@@ -163,4 +163,4 @@ def test_two_browsers_keep_their_own_view(browser, service):
 
 def _labels(service):
     jobs = service.call("GET", "/jobs?limit=200")[1]["items"]
-    return [f"{j['id']} {j['case']} ({j['state']})" for j in jobs]
+    return [f"{j['id']} {j['case']}" for j in jobs]
