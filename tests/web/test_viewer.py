@@ -164,3 +164,25 @@ def test_two_browsers_keep_their_own_view(browser, service):
 def _labels(service):
     jobs = service.call("GET", "/jobs?limit=200")[1]["items"]
     return [f"{j['id']} {j['case']}" for j in jobs]
+
+
+def test_the_html_replay_is_self_contained_and_draws(browser, service, tmp_path):
+    job = service.submit("dam_break_2d", **{"numerics.end_time": 0.1, "numerics.output_interval": 0.02})
+    service.wait(job["id"], timeout=300)
+    from tests.conftest import droplab
+    out = tmp_path / "replay.html"
+    process = droplab("export", service.data_dir / "results" / f"{job['id']}.h5", "-o", out)
+    assert process.returncode == 0, process.stderr
+    html = out.read_text()
+    assert "http://" not in html and "https://" not in html and "<script src" not in html   # nothing fetched
+    page = browser.new_page(viewport={"width": 800, "height": 800})
+    try:
+        page.goto(out.as_uri())
+        page.get_by_text("frame 1/6").wait_for(timeout=10_000)
+        from PIL import Image
+        image = np.asarray(Image.open(io.BytesIO(page.locator("canvas").screenshot())).convert("RGB")).astype(int)
+        assert coloured(image) > 0.01
+        page.locator("#slider").fill("5")
+        page.get_by_text("frame 6/6").wait_for(timeout=10_000)
+    finally:
+        page.close()
