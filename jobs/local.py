@@ -47,8 +47,9 @@ class LocalBackend:
         """Workers find queued jobs themselves."""
 
     def owns(self, worker) -> bool:
-        """Whether ``worker`` (host:pid) is a live process that this backend started and watches."""
-        return worker in {f"{self.host}:{p.pid}" for p in self.processes if p.poll() is None}
+        """Whether ``worker`` (host:pid) is one of the processes this backend started and watches (its watcher
+        replaces a dead one within POLL_S, and knows the signal that ended it)."""
+        return worker in {f"{self.host}:{p.pid}" for p in self.processes}
 
     def stop(self, grace_s=60.0):
         """Ask every worker to checkpoint and stop; kill those that do not within ``grace_s``."""
