@@ -1,8 +1,9 @@
 """Restart checkpoints inside a result file: a run stopped anywhere resumes from its last frame.
 
 The writer stores one with every frame under ``/checkpoint``: every per-particle array, the time-loop
-scalars, and the state of the objects that remember history (the case's probe, the inflow zone) as one
-pickle. A result file is in SWMR mode while it is written, where no dataset may be created, so two slots
+scalars, the positions the neighbour list was last built from, and the state of the objects that remember
+history (the case's probe, the inflow zone) as one pickle. With the list rebuilt from those positions, a
+resumed run repeats the uninterrupted one's arithmetic in the same order. A result file is in SWMR mode while it is written, where no dataset may be created, so two slots
 are made at the start and filled in turn; ``/checkpoint/current`` names the slot that was written and
 flushed whole, and changes only after it. A kill during a write leaves the previous slot intact.
 
@@ -33,6 +34,8 @@ def create(file, sim):
             array = getattr(p, name)
             g.create_dataset(name, shape=(0, *array.shape[1:]), maxshape=(None, *array.shape[1:]),
                              dtype=array.dtype, chunks=True)
+        g.create_dataset("neighbour_reference", shape=(0, sim.dimension), maxshape=(None, sim.dimension),
+                         dtype="f8", chunks=True)
         g.create_dataset("scalars", shape=(len(SCALARS),), dtype="f8")
         g.create_dataset("counts", shape=(len(COUNTS),), dtype="i8")
         g.create_dataset("state", shape=(0,), maxshape=(None,), dtype="u1", chunks=True)
@@ -48,6 +51,10 @@ def write(file, sim, keep):
         array = getattr(p, name)
         g[name].resize(len(array), axis=0)
         g[name][...] = array
+    reference = sim.neighbours.reference
+    reference = np.zeros((0, sim.dimension)) if reference is None else reference     # none: rebuilt at resume
+    g["neighbour_reference"].resize(len(reference), axis=0)
+    g["neighbour_reference"][...] = reference
     values = {"dt_previous": np.nan if sim.dt_previous is None else sim.dt_previous}
     g["scalars"][...] = [values[name] if name in values else getattr(sim, name) for name in SCALARS]
     g["counts"][...] = [file["VTKHDF/Steps/Values"].shape[0], file["VTKHDF/Points"].shape[0],
@@ -64,6 +71,7 @@ def write(file, sim, keep):
 @dataclass
 class Checkpoint:
     arrays: dict        # per-particle arrays by name
+    neighbour_reference: np.ndarray     # (N, d) positions of the last neighbour build, or (0, d)
     scalars: dict       # SCALARS by name
     states: list        # one dict of attributes per kept object, in the order given to write()
     counts: dict        # COUNTS by name: the frames, points, health rows and events that precede it
@@ -81,12 +89,13 @@ def read(path):
                 return None
             g = f["checkpoint"][SLOTS[int(f["checkpoint/current"][0])]]
             arrays = {name: g[name][...] for name in Particles.PER_PARTICLE}
+            reference = g["neighbour_reference"][...]
             scalars = dict(zip(SCALARS, g["scalars"][...].tolist()))
             counts = dict(zip(COUNTS, g["counts"][...].tolist()))
             states = pickle.loads(g["state"][...].tobytes())
     except (OSError, KeyError, pickle.UnpicklingError, EOFError):
         return None
-    return Checkpoint(arrays, scalars, states, counts)
+    return Checkpoint(arrays, reference, scalars, states, counts)
 
 
 def truncate(file, checkpoint):
@@ -116,7 +125,11 @@ def restore_simulation(sim, checkpoint):
     sim.dt_previous = None if np.isnan(s["dt_previous"]) else s["dt_previous"]
     sim.max_speed, sim.max_acceleration = s["max_speed"], s["max_acceleration"]
     sim._set_derived(p.count)
-    sim.neighbours.invalidate()
+    reference = checkpoint.neighbour_reference
+    if len(reference) == p.count:
+        sim.neighbours.build(reference)     # the list the run had, from the positions it was built from
+    else:
+        sim.neighbours.invalidate()
 
 
 def restore_objects(keep, checkpoint):
