@@ -245,9 +245,10 @@ def command_serve(args):
         from web.viewer import Runs, Viewer
         viewer = Viewer(Runs(store=store), host=args.host, port=args.viewer_port, api_url=base,
                         library=lambda: _material_names(store))
-    backend = "local workers" if settings.queue == "local" else f"RQ on {settings.queue}"
-    print(f"droplab: serving on {base} ({settings.workers if settings.queue == 'local' else 'external'} "
-          f"{backend}; data in {settings.data_dir})\n  API docs: {base}/docs\n  jobs:     {base}/jobs"
+    workers = settings.workers
+    backend = (f"{workers} local worker{'s' if workers != 1 else ''}" if settings.queue == "local"
+               else f"RQ workers on {settings.queue}")
+    print(f"droplab: serving on {base} ({backend}; data in {settings.data_dir})\n  API docs: {base}/docs\n  jobs:     {base}/jobs"
           + (f"\n  viewer:   http://{args.host}:{args.viewer_port}" if viewer else ""), file=sys.stderr, flush=True)
     try:
         uvicorn.run(app, host=args.host, port=args.port, log_level=args.log_level, timeout_graceful_shutdown=5)
