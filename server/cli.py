@@ -249,7 +249,8 @@ def command_serve(args):
     backend = (f"{workers} local worker{'s' if workers != 1 else ''}" if settings.queue == "local"
                else f"RQ workers on {settings.queue}")
     print(f"droplab: serving on {base} ({backend}; data in {settings.data_dir})\n  API docs: {base}/docs\n  jobs:     {base}/jobs"
-          + (f"\n  viewer:   http://{args.host}:{args.viewer_port}" if viewer else ""), file=sys.stderr, flush=True)
+          + (f"\n  viewer:   http://{args.host}:{viewer.server.get_port()}" if viewer else ""), file=sys.stderr,
+          flush=True)
     try:
         uvicorn.run(app, host=args.host, port=args.port, log_level=args.log_level, timeout_graceful_shutdown=5)
     finally:
@@ -274,7 +275,8 @@ def command_view(args):
         print(f"droplab: {path}: no such file", file=sys.stderr)
         return EXIT_BAD_INPUT
     viewer = Viewer(Runs(single_file=path), host=args.host, port=args.port)
-    print(f"droplab: viewing {path} at http://{args.host}:{args.port} (Ctrl-C to stop)", file=sys.stderr, flush=True)
+    print(f"droplab: viewing {path} at http://{args.host}:{viewer.server.get_port()} (Ctrl-C to stop)",
+          file=sys.stderr, flush=True)
     try:
         while True:
             time.sleep(3600)
