@@ -186,3 +186,28 @@ def test_the_html_replay_is_self_contained_and_draws(browser, service, tmp_path)
         page.get_by_text("frame 6/6").wait_for(timeout=10_000)
     finally:
         page.close()
+
+
+def test_droplab_view_serves_one_file_and_refuses_a_missing_one(service, tmp_path):
+    import subprocess
+    import urllib.request
+    from tests.conftest import droplab, droplab_command
+    assert droplab("view", tmp_path / "nothing.h5").returncode == 2
+    job = service.submit("hydrostatic_2d", **{"numerics.end_time": 0.1})
+    service.wait(job["id"])
+    port = free_port()
+    process = subprocess.Popen([*droplab_command(), "view", str(service.data_dir / "results" / f"{job['id']}.h5"),
+                                "--port", str(port)], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    try:
+        for _ in range(100):
+            try:
+                with urllib.request.urlopen(f"http://127.0.0.1:{port}/", timeout=5) as response:
+                    assert response.status == 200 and b"<html" in response.read().lower()
+                    break
+            except OSError:
+                time.sleep(0.2)
+        else:
+            raise AssertionError("droplab view did not answer")
+    finally:
+        process.terminate()
+        process.wait(30)
