@@ -16,6 +16,7 @@ from engine.io import checkpoint
 from engine.simulate import Observer
 from engine.spec import SpecError
 from engine.spec.loading import validate_case
+from jobs.progress import ProgressBar     # the CLI's progress lines are the job's log
 
 HEARTBEAT_S = 2.0        # how often a running job says it is alive, whatever the engine is doing
 REPORT_S = 0.5           # how often progress figures go to the store (and the cancel flag is read)
@@ -93,7 +94,6 @@ def run_job(store, job, shutdown=lambda: False) -> str:
 
 def _run(store, job, log, shutdown):
     from engine.runner import run_case
-    from server.cli import ProgressBar      # the CLI's progress lines are the job's log
 
     job_id, worker = job["id"], job["worker"]
     stamp = time.strftime("%Y-%m-%d %H:%M:%S")

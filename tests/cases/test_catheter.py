@@ -84,7 +84,7 @@ def test_the_preview_detaches_a_drop(preview):
 def test_the_cli_prints_each_drop_beside_the_progress_bar():
     import io
 
-    from server.cli import ProgressBar
+    from jobs.progress import ProgressBar
     stream = io.StringIO()
     bar = ProgressBar(stream)
 
