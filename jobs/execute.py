@@ -40,7 +40,8 @@ class JobReporter(Observer):
         self.start_steps, self.start_t = sim.steps, sim.t
         self.end = sim.numerics.end_time
         self.wanted_drops = getattr(sim.case, "stop_after_drops", None)
-        self.drops = 0
+        job = self.store.get(self.job_id)
+        self.drops = job["drops"] if job else 0     # a resumed job keeps the drops before its checkpoint
 
     def on_step(self, sim, health):
         now = time.perf_counter()
