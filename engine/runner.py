@@ -36,9 +36,10 @@ class _RestoreState(Observer):
 def run_case(case, output_path, observers=(), stop_requested=lambda: False, resume=False) -> RunOutcome:
     """Simulate ``case`` into ``output_path``; never raises for a numerical failure, reports it.
 
-    With ``resume``, a run whose file holds a checkpoint goes on from it (a file without one starts over).
+    With ``resume``, a run whose file holds a checkpoint goes on from it (a file without one starts over);
+    ``resume`` may also be the :class:`engine.io.checkpoint.Checkpoint` of that file, already read.
     """
-    saved = checkpoint.read(output_path) if resume else None
+    saved = checkpoint.read(output_path) if resume is True else (resume or None)
     scene = build_scene(case)
     sim = Simulation(case, scene)
     probe = probe_for(case)

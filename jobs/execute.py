@@ -116,7 +116,7 @@ def _run(store, job, log, shutdown):
     heartbeat.start()
     try:
         outcome = run_case(case, output, [reporter, ProgressBar(stream=log)],
-                           stop_requested=lambda: reporter.stop or shutdown(), resume=saved is not None)
+                           stop_requested=lambda: reporter.stop or shutdown(), resume=saved or False)
     except OSError as error:
         reason = f"cannot write the result file: {error.strerror or error} ({error.filename or output.name})"
         log.write(reason + "\n")

@@ -294,8 +294,7 @@ def create_app(settings: Settings | None = None, start_service=True) -> FastAPI:
                            [{"field": "case", "message": "give a shipped case's name, or a spec, not both"}])
         data = case_data(body.case) if body.case is not None else copy.deepcopy(body.spec)
         case = build_case(data, body.overrides, library())
-        check_limits(case)
-        return job_out(submit_case(case), detail=True)
+        return job_out(submit_case(case), detail=True)      # the service checks the limits
 
     @app.get("/jobs", response_model=JobList, tags=["jobs"], responses=ERRORS, summary="Jobs, newest first")
     def list_jobs(state: JobState | None = None, kind: str | None = Query(None, max_length=64),

@@ -123,11 +123,7 @@ class MaterialLibrary:
 
     def add_material(self, key, data, where) -> list[str]:
         """Add one liquid or solid (``data`` holds its ``kind`` and fields); returns its problems."""
-        kind = data.get("kind")
-        if not isinstance(kind, str) or kind not in MATERIAL_KINDS:
-            return [f"{where}: kind: {'missing' if kind is None else repr(kind) + ' is not a material kind'} "
-                    f"(allowed: {', '.join(MATERIAL_KINDS)})"]
-        values, problems = _validate(MATERIAL_KINDS[kind], {k: v for k, v in data.items() if k != "kind"}, where)
+        kind, values, problems = _validate_kind(MATERIAL_KINDS, "material", data, where)
         if values is not None:
             self._materials[key] = Entry(key, kind, values, where)
         return problems
@@ -142,11 +138,7 @@ class MaterialLibrary:
         """Add one pair energy (a mapping with ``kind`` solid_liquid or liquid_liquid); returns its problems."""
         if not isinstance(item, dict):
             return [f"{where}: must be a mapping of fields (kind, the two keys, energy, source)"]
-        kind = item.get("kind")
-        if not isinstance(kind, str) or kind not in PAIR_KINDS:
-            return [f"{where}: kind: {'missing' if kind is None else repr(kind) + ' is not a pair kind'} "
-                    f"(allowed: {', '.join(PAIR_KINDS)})"]
-        values, problems = _validate(PAIR_KINDS[kind], {k: v for k, v in item.items() if k != "kind"}, where)
+        kind, values, problems = _validate_kind(PAIR_KINDS, "pair", item, where)
         if values is not None:
             key = _pair_key(kind, values)
             self._pairs[key] = Entry("/".join(key[1]), kind, values, source_file or where)
@@ -162,6 +154,16 @@ class MaterialLibrary:
                     problems.append(f"{entry.file}: {entry.kind} pair {entry.key}: {key!r} is not a {kind} "
                                     f"in the materials library")
         return problems
+
+
+def _validate_kind(kinds, what, data, where):
+    """The ``kind`` of an entry, its validated fields and its problems (fields None when invalid)."""
+    kind = data.get("kind")
+    if not isinstance(kind, str) or kind not in kinds:
+        return kind, None, [f"{where}: kind: {'missing' if kind is None else repr(kind) + f' is not a {what} kind'} "
+                            f"(allowed: {', '.join(kinds)})"]
+    values, problems = _validate(kinds[kind], {k: v for k, v in data.items() if k != "kind"}, where)
+    return kind, values, problems
 
 
 def _validate(model, data, where):
