@@ -22,14 +22,15 @@ from web.colours import MODES, WALL_COLOUR, colours, liquid_mask, points3
 from web.follow import FollowedFile
 
 TICK_S = 0.05
-PRESETS = {   # resolution presets of the submit form: spacing (m), dimension, simulated time (s)
-    "quick": {"dimension": 2, "l0": 1.25e-4, "end_time": 1.5},
-    "standard": {"dimension": 3, "l0": 1.0 / 6.0 * 1e-3, "end_time": 1.0},
-    "fine": {"dimension": 3, "l0": 1.25e-4, "end_time": 12.0},
+PRESETS = {   # resolution presets of the submit form: the shipped catheter case each one starts from
+    "quick": "catheter_preview_2d",
+    "standard": "catheter_coarse_3d",
+    "fine": "catheter_paper_3d",
 }
-# measured on the 2-core development machine: catheter_preview_2d, about 2.4e5 particle-steps/s (docs/viewer.md)
-PARTICLE_STEPS_PER_S = 2.4e5
-PREVIEW_DT_S, PREVIEW_L0_M = 6.6e-5, 1.25e-4      # its typical step; the capillary limit scales as l0^1.5
+# measured on the 2-core development machine: catheter_preview_2d, 1,490 particles x 11,361 steps in 131 s
+# (docs/catheter.md, Cost): 1.3e5 particle-steps/s, and a mean step of 1.5 s / 11,361
+PARTICLE_STEPS_PER_S = 1.3e5
+PREVIEW_DT_S, PREVIEW_L0_M = 1.5 / 11361, 1.25e-4     # its mean step; the capillary limit scales as l0^1.5
 
 
 class Runs:
@@ -95,6 +96,7 @@ class ClientView:
         self.play_position = 0.0    # frames, fractional: 0.5x advances a frame every other tick
         self.playing = False
         self.events_seen = 0
+        self.events = []            # the chosen run's events read so far
         self.markers = []
         self.second = None          # the run shown beside, for comparison
         self.second_shown = None
@@ -184,6 +186,7 @@ class ClientView:
                         self.file.close()
                     self.run_id, self.file = run_id, FollowedFile(path)
                     self.shown, self.frame_index, self.events_seen, self.playing = None, 0, 0, False
+                    self.events = []
                     for marker in self.markers:
                         marker.remove()
                     self.markers = []
@@ -328,8 +331,12 @@ class ClientView:
         self.second_shown = (index, self.colour_menu.value)
 
     def _events(self, job):
-        events = (self.runs.store.events(self.run_id) if job is not None else
-                  [_event_dict(row) for row in self.file.events()])
+        if job is not None:     # only the events not seen yet: this runs at every tick
+            events = self.events + self.runs.store.events(self.run_id, after=self.events[-1]["seq"] if self.events
+                                                          else -1)
+        else:
+            events = [_event_dict(row) for row in self.file.events()]
+        self.events = events
         if len(events) == self.events_seen:
             return
         for event in events[self.events_seen:]:
@@ -379,14 +386,11 @@ class ClientView:
 
     def _submit(self):
         f = {name: handle.value for name, handle in self.form.items()}
-        preset = PRESETS[f.pop("preset")]
+        case = PRESETS[f.pop("preset")]
         overrides = {"liquid": f["liquid"], "ambient": f["ambient"], "solid": f["solid"],
                      "tube.inner_diameter": f["inner_diameter"], "tube.outer_diameter": f["outer_diameter"],
-                     "injection": {"mean_speed": f["mean_speed"]},
-                     "numerics.dimension": preset["dimension"], "numerics.l0": preset["l0"],
-                     "numerics.end_time": preset["end_time"]}
-        status, answer = _call(self.viewer.api_url, "POST", "/jobs",
-                               {"case": "catheter_preview_2d", "overrides": overrides})
+                     "injection": {"mean_speed": f["mean_speed"]}}
+        status, answer = _call(self.viewer.api_url, "POST", "/jobs", {"case": case, "overrides": overrides})
         if status == 201:
             self.submit_message.content = f"queued as job **{answer['id']}**"
             self._refresh_menus()
@@ -433,21 +437,18 @@ def _bar_figure(rows):
 
 
 def _estimate_text(preset):
-    """An estimated run time from the particle count and the capillary step (measured rate, see PRESETS)."""
-    from engine.spec.library import resolve_materials
-    from engine.spec.loading import read_case_file, set_fields, shipped_cases, validate_case
-    values = PRESETS[preset]
-    data = read_case_file(shipped_cases()["catheter_preview_2d"])
-    set_fields(data, {f"numerics.{k}": v for k, v in values.items()})
-    try:
-        case = validate_case(resolve_materials(data))
-    except Exception as error:
-        return f"cannot estimate: {error}"
+    """An estimated run time: particles x steps / the measured rate, the steps from the preview's mean step
+    scaled by the capillary limit's l0^1.5 (see PARTICLE_STEPS_PER_S)."""
+    from engine.spec import load_case
+    from engine.spec.loading import shipped_cases
+    case = load_case(shipped_cases()[PRESETS[preset]])
+    numerics = case.numerics
     particles = case.estimate_particles()
-    dt = PREVIEW_DT_S * (values["l0"] / PREVIEW_L0_M) ** 1.5
-    seconds = particles * values["end_time"] / dt / PARTICLE_STEPS_PER_S
-    return (f"{values['dimension']}D, l0 = {values['l0'] * 1e3:.3g} mm, {values['end_time']:g} s simulated, "
-            f"about {particles:,} particles: estimated run time **{_duration(seconds)}** on 2 cores")
+    dt = PREVIEW_DT_S * (numerics.l0 / PREVIEW_L0_M) ** 1.5
+    seconds = particles * numerics.end_time / dt / PARTICLE_STEPS_PER_S
+    return (f"`{PRESETS[preset]}`: {numerics.dimension}D, l0 = {numerics.l0 * 1e3:.3g} mm, "
+            f"{numerics.end_time:g} s simulated, about {particles:,} particles: estimated run time "
+            f"**{_duration(seconds)}** on 2 cores")
 
 
 def _duration(seconds):
