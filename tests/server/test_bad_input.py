@@ -175,3 +175,23 @@ def test_overrides_swap_a_material_or_change_a_library_one(server):
     assert got == 201, job
     assert job["spec"]["liquid"]["name"] == "water" and job["spec"]["liquid"]["viscosity"] == 2e-3
     assert server.call("POST", f"/jobs/{job['id']}/cancel")[1]["state"] == "cancelled"
+
+
+def test_case_routes_give_the_shipped_cases_kinds_and_schemas(server):
+    status, case = server.call("GET", "/cases/catheter_preview_2d")
+    assert status == 200 and case["kind"] == "catheter_injection" and case["spec"]["liquid"] == "scr780"
+    status, kinds = server.call("GET", "/case-kinds")
+    catheter = next(k for k in kinds if k["kind"] == "catheter_injection")
+    assert "catheter_preview_2d" in catheter["examples"] and "tube" in catheter["json_schema"]["properties"]
+    status, schema = server.call("GET", "/schema")
+    assert status == 200 and {"catheter_injection", "dam_break"} <= set(schema["discriminator"]["mapping"])
+
+
+def test_cli_serve_and_worker_refuse_bad_options(tmp_path):
+    from tests.conftest import droplab
+    process = droplab("serve", "--data", tmp_path / "d", "--submit", "no_such_case", "--viewer-port", "0")
+    assert process.returncode == 2 and "not a shipped case" in process.stderr
+    process = droplab("serve", "--data", tmp_path / "d", "--workers", "999")
+    assert process.returncode == 2 and "the cores of this machine" in process.stderr
+    process = droplab("worker", "--queue", "local")
+    assert process.returncode == 2 and "Redis URL" in process.stderr

@@ -117,3 +117,16 @@ def test_comparison_of_three_materials_gives_one_row_each(serve):
     status, csv_text = server.call("GET", f"/comparisons/{comparison['id']}/table.csv", raw=True)
     lines = csv_text.decode().strip().splitlines()
     assert status == 200 and lines[0].startswith("variant,job_id,state") and len(lines) == 4
+
+
+def test_serve_submit_queues_a_shipped_case_in_the_data_folder(tmp_path):
+    from tests.server.conftest import LiveServer
+    data = tmp_path / "chosen"
+    server = LiveServer(tmp_path / "unused", "--data", str(data), "--workers", "0", "--submit", "hydrostatic_2d")
+    server.start()
+    try:
+        jobs = server.call("GET", "/jobs")[1]["items"]
+        assert [j["case"] for j in jobs] == ["hydrostatic_2d"] and jobs[0]["state"] == "queued"
+        assert server.call("GET", "/")[1]["data_dir"] == str(data) and (data / "droplab.sqlite").exists()
+    finally:
+        server.stop()

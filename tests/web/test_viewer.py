@@ -65,26 +65,32 @@ def wait_for_text(page, text, timeout=120):
     page.get_by_text(text).first.wait_for(timeout=timeout * 1000)
 
 
-def test_the_page_loads_shows_the_job_and_the_canvas_is_not_blank(browser, service):
+@pytest.fixture(scope="module")
+def dam_break(service):
+    """A finished 2D dam break of 16 frames: the column collapses between the first and the last."""
     job = service.submit("dam_break_2d", **{"numerics.end_time": 0.3, "numerics.output_interval": 0.02})
-    service.wait(job["id"], timeout=300)
+    return service.wait(job["id"], timeout=300)
+
+
+def show_dam_break(browser, service, dam_break):
     page = open_viewer(browser, service)
+    choose(page, "run", f"{dam_break['id']} dam_break_2d")
+    wait_for_text(page, "frame 16/16")
+    return page
+
+
+def test_the_page_loads_shows_the_job_and_the_canvas_is_not_blank(browser, service, dam_break):
+    page = show_dam_break(browser, service, dam_break)
     try:
-        choose(page, "run", f"{job['id']} dam_break_2d")
-        wait_for_text(page, "frame 16/16")
         time.sleep(1.5)
         assert coloured(scene_pixels(page)) > 0.005      # the liquid is drawn (orange), not a blank canvas
     finally:
         page.close()
 
 
-def test_replay_moves_the_scene_when_the_slider_moves(browser, service):
-    job = service.submit("dam_break_2d", **{"numerics.end_time": 0.3, "numerics.output_interval": 0.02})
-    service.wait(job["id"], timeout=300)
-    page = open_viewer(browser, service)
+def test_replay_moves_the_scene_when_the_slider_moves(browser, service, dam_break):
+    page = show_dam_break(browser, service, dam_break)
     try:
-        choose(page, "run", f"{job['id']} dam_break_2d")
-        wait_for_text(page, "frame 16/16")
         slider = page.get_by_role("slider")
         slider.focus()
         slider.press("Home")
@@ -99,6 +105,13 @@ def test_replay_moves_the_scene_when_the_slider_moves(browser, service):
         assert changed > 0.005, changed        # the column has collapsed: the picture is another one
     finally:
         page.close()
+
+
+def test_every_resolution_preset_is_a_valid_case_with_an_estimate():
+    from web.viewer import PRESETS, _estimate_text
+    for preset in PRESETS:
+        text = _estimate_text(preset)
+        assert "estimated run time" in text and PRESETS[preset] in text, text
 
 
 def test_a_drop_event_appears_in_the_list(browser, service):
