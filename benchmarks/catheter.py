@@ -30,8 +30,8 @@ RUNS = {
     "3d-l0-1.67e-4-c2-0.1": ("catheter_coarse_3d.yaml", []),
     "3d-l0-1.67e-4-c2-0.05": ("catheter_coarse_3d.yaml", ["numerics.time_step.viscous_capillary=0.05"]),
     "3d-l0-1.25e-4-c2-0.1": ("catheter_coarse_3d.yaml", ["numerics.l0=1.25e-4"]),
-    "2d-l0-1.25e-4-c2-0.1": ("catheter_preview_2d.yaml", []),
-    "2d-l0-1e-4-c2-0.1": ("catheter_preview_2d.yaml", ["numerics.l0=1e-4"]),
+    "2d-l0-1.25e-4-c2-0.1": ("catheter_planar_2d.yaml", []),
+    "2d-l0-1e-4-c2-0.1": ("catheter_planar_2d.yaml", ["numerics.l0=1e-4"]),
 }
 
 

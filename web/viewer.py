@@ -23,14 +23,15 @@ from web.follow import FollowedFile
 
 TICK_S = 0.05
 PRESETS = {   # resolution presets of the submit form: the shipped catheter case each one starts from
-    "quick": "catheter_preview_2d",
+    "quick": "catheter_preview_3d",
     "standard": "catheter_coarse_3d",
     "fine": "catheter_paper_3d",
 }
-# measured on the 2-core development machine: catheter_preview_2d, 1,490 particles x 11,361 steps in 131 s
-# (docs/catheter.md, Cost): 1.3e5 particle-steps/s, and a mean step of 1.5 s / 11,361
-PARTICLE_STEPS_PER_S = 1.3e5
-PREVIEW_DT_S, PREVIEW_L0_M = 1.5 / 11361, 1.25e-4     # its mean step; the capillary limit scales as l0^1.5
+# measured on the 2-core development machine: catheter_preview_3d ran 919 steps in 103 s, with the spec's particle
+# estimate (case.estimate_particles(), 15,967: it counts the whole wall) 1.42e5 estimated particle-steps/s, and a
+# mean step of 0.1657 s / 919 (docs/catheter.md, Cost)
+PARTICLE_STEPS_PER_S = 1.42e5
+PREVIEW_DT_S, PREVIEW_L0_M = 0.1657 / 919, 1.6667e-4     # its mean step; the capillary limit scales as l0^1.5
 
 
 class Runs:
@@ -448,7 +449,7 @@ def _estimate_text(preset):
     seconds = particles * numerics.end_time / dt / PARTICLE_STEPS_PER_S
     return (f"`{PRESETS[preset]}`: {numerics.dimension}D, l0 = {numerics.l0 * 1e3:.3g} mm, "
             f"{numerics.end_time:g} s simulated, about {particles:,} particles: estimated run time "
-            f"**{_duration(seconds)}** on 2 cores")
+            f"**{_duration(seconds)}** on 2 cores, less if it stops early after its drops")
 
 
 def _duration(seconds):

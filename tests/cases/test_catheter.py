@@ -24,7 +24,7 @@ class Events(Observer):
 def test_a_drop_clear_of_the_tube_is_reported_once_in_the_file_and_the_metrics(tmp_path, least):
     """The detector's contract, on a drop placed 3 l0 below the pre-filled liquid: one event, to every observer
     and to the file, with the drop's particle volume; the run stops after it (stop_after_drops = 1)."""
-    case = load_case(CASES / "catheter_preview_2d.yaml", ["numerics.end_time=0.01", "numerics.output_interval=0.005",
+    case = load_case(CASES / "catheter_planar_2d.yaml", ["numerics.end_time=0.01", "numerics.output_interval=0.005",
                                                           f"drop_min_particles={least}"])
     scene = build_scene(case)
     p, l0 = scene.particles, case.numerics.l0
@@ -53,15 +53,16 @@ def test_a_drop_clear_of_the_tube_is_reported_once_in_the_file_and_the_metrics(t
 
 @pytest.fixture(scope="module")
 def preview(tmp_path_factory):
-    """One run of the shipped preview (1.5 s simulated, the slowest run of the suite), shared by the tests below."""
+    """One run of the shipped quick preview (3D, about 900 steps to its drop, the slowest run of the suite), shared
+    by the tests below."""
     from tests.conftest import droplab, summary_of
     out = tmp_path_factory.mktemp("catheter") / "preview.h5"
-    process = droplab("run", CASES / "catheter_preview_2d.yaml", "-o", out, "--json")
+    process = droplab("run", CASES / "catheter_preview_3d.yaml", "-o", out, "--json")
     return process, summary_of(process), out
 
 
 def test_the_preview_runs_and_keeps_the_injected_mass(preview):
-    """Injected (initial liquid + Q t, from the boundary condition) against the liquid present plus any drops
+    """Injected (initial liquid + Q t, from the boundary condition) against the liquid present plus the drops
     removed after detaching (counted from particles)."""
     process, summary, out = preview
     assert process.returncode == 0, process.stderr
@@ -69,16 +70,21 @@ def test_the_preview_runs_and_keeps_the_injected_mass(preview):
     assert abs(summary["metrics"]["mass_balance_error_rel"]) < 0.01
     with h5py.File(out, "r") as f:
         counts = f["VTKHDF/NumberOfPoints"][:]
-    assert counts[-1] > counts[0]       # the inflow added particles
+    assert counts[-1] != counts[0]       # particles entered (inflow) and left (the removed drop)
 
 
-@pytest.mark.xfail(strict=True, reason="measured: the drop hangs on past the planar critical area and has not "
-                   "detached by 1.5 s (docs/catheter.md: the thin wall's adhesion is not balanced)")
-def test_the_preview_detaches_a_drop(preview):
-    process, summary, _ = preview
+def test_the_preview_detaches_a_drop_reported_in_the_file_the_json_and_the_terminal(preview):
+    process, summary, out = preview
     drops = summary["metrics"]["drops"]
     assert len(drops) >= 1 and all(d["volume_m3"] > 0 for d in drops)
+    assert summary["reason"] == "stopped after 1 detached drop (stop_after_drops)"
     assert "drop 1 detached at t = " in process.stderr
+    with h5py.File(out, "r") as f:
+        stored = f["events"][:]
+    detached = stored[stored["kind"] == b"detachment"]
+    assert len(detached) == len(drops)
+    assert detached["volume_m3"][0] == pytest.approx(drops[0]["volume_m3"])
+    assert detached["time_s"][0] == pytest.approx(drops[0]["time_s"])
 
 
 def test_the_cli_prints_each_drop_beside_the_progress_bar():

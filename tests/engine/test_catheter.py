@@ -72,7 +72,7 @@ def test_clusters_are_labelled_by_connection():
     assert equivalent_diameter(math.pi / 4, 2) == pytest.approx(1.0)
 
 
-@pytest.mark.parametrize("case_file", ["catheter_preview_2d.yaml", "catheter_paper_3d.yaml"])
+@pytest.mark.parametrize("case_file", ["catheter_planar_2d.yaml", "catheter_paper_3d.yaml"])
 def test_the_tube_keeps_its_outer_diameter_and_the_inflow_carries_q_exactly(case_file):
     case = load_case(CASES / case_file)
     inner, outer, layers = tube_radii(case)
@@ -89,7 +89,7 @@ def test_the_tube_keeps_its_outer_diameter_and_the_inflow_carries_q_exactly(case
 
 def test_inflow_turns_into_liquid_at_the_rate_q():
     """Kinematics only: advance the inflow for 0.2 s; the liquid that entered is Q t within one layer."""
-    case = load_case(CASES / "catheter_preview_2d.yaml")
+    case = load_case(CASES / "catheter_planar_2d.yaml")
     sim = Simulation(case, build_scene(case))
     inflow, p = sim.inflow, sim.particles
     dt, t = 1e-3, 0.0
@@ -106,15 +106,15 @@ def test_inflow_turns_into_liquid_at_the_rate_q():
 
 def test_catheter_spec_refuses_what_cannot_work():
     with pytest.raises(SpecError) as error:
-        load_case(CASES / "catheter_preview_2d.yaml", ["injection.flow_rate=1e-9"])
+        load_case(CASES / "catheter_planar_2d.yaml", ["injection.flow_rate=1e-9"])
     assert "exactly one of injection.mean_speed" in str(error.value)
     with pytest.raises(SpecError) as error:
-        load_case(CASES / "catheter_preview_2d.yaml", ["tube.outer_diameter=0.4e-3"])
+        load_case(CASES / "catheter_planar_2d.yaml", ["tube.outer_diameter=0.4e-3"])
     assert "tube.outer_diameter" in str(error.value)
     with pytest.raises(SpecError) as error:
-        load_case(CASES / "catheter_preview_2d.yaml", ["tube.length=5e-4"])
+        load_case(CASES / "catheter_planar_2d.yaml", ["tube.length=5e-4"])
     assert "tube.length" in str(error.value)
-    case = load_case(CASES / "catheter_preview_2d.yaml")
+    case = load_case(CASES / "catheter_planar_2d.yaml")
     assert case.body_acceleration() == pytest.approx(9.81 * 180 / 1180)
     assert case.young_angle_deg() == pytest.approx(26.08, abs=0.01)
 

@@ -169,7 +169,7 @@ def test_schemathesis_finds_no_server_error_and_no_answer_off_the_schema(server)
 
 
 def test_overrides_swap_a_material_or_change_a_library_one(server):
-    got, job = server.call("POST", "/jobs", {"case": "catheter_preview_2d",
+    got, job = server.call("POST", "/jobs", {"case": "catheter_planar_2d",
                                              "overrides": {"liquid": "water", "liquid.viscosity": 2e-3,
                                                            "interfacial_tension": 0.03, "solid_liquid_energy": 0.01}})
     assert got == 201, job
@@ -178,11 +178,11 @@ def test_overrides_swap_a_material_or_change_a_library_one(server):
 
 
 def test_case_routes_give_the_shipped_cases_kinds_and_schemas(server):
-    status, case = server.call("GET", "/cases/catheter_preview_2d")
+    status, case = server.call("GET", "/cases/catheter_planar_2d")
     assert status == 200 and case["kind"] == "catheter_injection" and case["spec"]["liquid"] == "scr780"
     status, kinds = server.call("GET", "/case-kinds")
     catheter = next(k for k in kinds if k["kind"] == "catheter_injection")
-    assert "catheter_preview_2d" in catheter["examples"] and "tube" in catheter["json_schema"]["properties"]
+    assert "catheter_planar_2d" in catheter["examples"] and "tube" in catheter["json_schema"]["properties"]
     status, schema = server.call("GET", "/schema")
     assert status == 200 and {"catheter_injection", "dam_break"} <= set(schema["discriminator"]["mapping"])
 

@@ -9,7 +9,7 @@ from engine.io.results import ResultFile
 def test_submit_progress_result_summary_and_delete(serve, tmp_path):
     server = serve("--workers", "1")
     status, cases = server.call("GET", "/cases")
-    assert status == 200 and "catheter_preview_2d" in [c["name"] for c in cases["items"]]
+    assert status == 200 and "catheter_planar_2d" in [c["name"] for c in cases["items"]]
     job = server.submit("hydrostatic_2d", **{"numerics.end_time": 1.5})
     assert job["state"] in ("queued", "running") and job["spec"]["numerics"]["end_time"] == 1.5
     seen = server.wait(job["id"], states=("running", "succeeded"), check=lambda j: j["progress"] > 0)
@@ -94,7 +94,7 @@ def test_comparison_of_three_materials_gives_one_row_each(serve):
     assert status == 409 and "ptfe_catheter/test_oil" in answer["error"]["detail"]     # its pairs name it
     status, materials = server.call("GET", "/materials")
     assert {"key": "test_oil", "origin": "user"}.items() <= next(m for m in materials if m["key"] == "test_oil").items()
-    body = {"case": "catheter_preview_2d", "overrides": {"numerics.end_time": 0.002, "numerics.output_interval": 0.001},
+    body = {"case": "catheter_planar_2d", "overrides": {"numerics.end_time": 0.002, "numerics.output_interval": 0.001},
             "field": "liquid",
             "values": ["scr780", "test_oil", "scr780_thin"]}
     status, answer = server.call("POST", "/comparisons", body)

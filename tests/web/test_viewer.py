@@ -5,12 +5,10 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-import yaml
 
 from tests.server.conftest import LiveServer, free_port
 
 CHROMIUM = "/usr/bin/chromium"
-DRIP = yaml.safe_load((Path(__file__).parents[1] / "server" / "data" / "drip_2d.yaml").read_text())
 
 
 @pytest.fixture(scope="module")
@@ -114,14 +112,16 @@ def test_every_resolution_preset_is_a_valid_case_with_an_estimate():
         assert "estimated run time" in text and PRESETS[preset] in text, text
 
 
-def test_a_drop_event_appears_in_the_list(browser, service):
-    status, job = service.call("POST", "/jobs", {"spec": DRIP})
+def test_a_drop_event_of_the_quick_preview_appears_in_the_list(browser, service):
+    """The quick preset's case (catheter_preview_3d, about two minutes to its drop), followed live."""
+    from web.viewer import PRESETS
+    status, job = service.call("POST", "/jobs", {"case": PRESETS["quick"]})
     assert status == 201
     page = open_viewer(browser, service)
     try:
         service.wait(job["id"], states=("running", "succeeded"), timeout=120)
         choose(page, "run", next(label for label in _labels(service) if label.startswith(job["id"])))
-        wait_for_text(page, "drop detached", timeout=180)       # the notification
+        wait_for_text(page, "drop detached", timeout=600)       # the notification
         page.get_by_role("tab", name="Drops").click()
         wait_for_text(page, "volume (m^3)")
         assert page.get_by_role("cell", name="1", exact=True).count() >= 1
