@@ -416,11 +416,16 @@ def _drop_figure(drops):
     import plotly.graph_objects as go
     fig = go.Figure()
     times = [d["time_s"] for d in drops]
-    fig.add_trace(go.Scatter(x=times, y=[d["volume_m3"] for d in drops], mode="lines+markers", name="volume (m^3)"))
+    volumes = [d["volume_m3"] for d in drops]
     intervals = [b - a for a, b in zip([0.0, *times], times)]
+    fig.add_trace(go.Scatter(x=times, y=volumes, mode="lines+markers", name="volume (m^3)"))
     fig.add_trace(go.Scatter(x=times, y=intervals, mode="lines+markers", name="interval (s)", yaxis="y2"))
-    fig.update_layout(margin=dict(l=40, r=40, t=30, b=30), xaxis_title="t (s)", yaxis_title="volume (m^3)",
-                      yaxis2=dict(title="interval (s)", overlaying="y", side="right"), title="drops",
+    # from zero to above the largest value: plotly's own range for a single point is +-1 around it
+    fig.update_layout(margin=dict(l=40, r=40, t=30, b=30), title="drops",
+                      xaxis=dict(title="t (s)", range=[0, 1.15 * max(times)] if drops else None),
+                      yaxis=dict(title="volume (m^3)", range=[0, 1.15 * max(volumes)] if drops else None),
+                      yaxis2=dict(title="interval (s)", overlaying="y", side="right",
+                                  range=[0, 1.15 * max(intervals)] if drops else None),
                       legend=dict(orientation="h"))
     return fig
 

@@ -112,6 +112,14 @@ def test_every_resolution_preset_is_a_valid_case_with_an_estimate():
         assert "estimated run time" in text and PRESETS[preset] in text, text
 
 
+def test_the_drop_plot_shows_a_single_tiny_volume():
+    """Plotly's own range for one point is +-1 around it, which hides a volume of 1e-8 m^3 on a flat line."""
+    from web.viewer import _drop_figure
+    figure = _drop_figure([{"time_s": 0.165, "volume_m3": 3.5e-8}])
+    assert figure.layout.yaxis.range[0] == 0 and 3.5e-8 < figure.layout.yaxis.range[1] < 5e-8
+    assert figure.layout.xaxis.range[1] > 0.165 and figure.layout.yaxis2.range[1] > 0.165
+
+
 def test_a_drop_event_of_the_quick_preview_appears_in_the_list(browser, service):
     """The quick preset's case (catheter_preview_3d, about two minutes to its drop), followed live."""
     from web.viewer import PRESETS
