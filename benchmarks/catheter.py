@@ -27,6 +27,8 @@ OUT = ROOT / "docs" / "benchmarks" / "catheter.json"
 
 # name: (case file, overrides)
 RUNS = {
+    "3d-preview-l0-1.67e-4-c2-0.1": ("catheter_preview_3d.yaml", []),
+    "3d-preview-l0-1.67e-4-c2-0.05": ("catheter_preview_3d.yaml", ["numerics.time_step.viscous_capillary=0.05"]),
     "3d-l0-1.67e-4-c2-0.1": ("catheter_coarse_3d.yaml", []),
     "3d-l0-1.67e-4-c2-0.05": ("catheter_coarse_3d.yaml", ["numerics.time_step.viscous_capillary=0.05"]),
     "3d-l0-1.25e-4-c2-0.1": ("catheter_coarse_3d.yaml", ["numerics.l0=1.25e-4"]),
@@ -51,15 +53,19 @@ def measure(name, case_file, overrides, workdir):
         "wall_time_per_drop_s": wall / drops if drops else None,
         "mean_drop_volume_m3": metrics["mean_drop_volume_m3"], "mean_drop_interval_s": metrics["mean_drop_interval_s"],
         "first_drop": metrics["drops"][0] if drops else None,
+        "prefill_volume_m3": case.prefill_volume,
+        "drop_is_prefill": bool(drops) and metrics["drops"][0]["volume_m3"] >= 0.95 * case.prefill_volume,
         "mass_balance_error_rel": metrics["mass_balance_error_rel"],
         "ms_per_step": {k: 1e3 * v / max(1, summary["steps"]) for k, v in summary["timing_s"].items()},
     }
 
 
 def add_errors(runs):
-    """Volume error against the finest completed run of each dimension, and against the experiment (3D)."""
+    """Volume error against the finest completed run of each dimension, and against the experiment (3D), for
+    drops that grew: a drop that is the whole pre-fill falling off (the quick preview's) measures the cost of a
+    drop, not its volume."""
     for dim in (2, 3):
-        done = [r for r in runs if r["dim"] == dim and r["mean_drop_volume_m3"]]
+        done = [r for r in runs if r["dim"] == dim and r["mean_drop_volume_m3"] and not r.get("drop_is_prefill")]
         if not done:
             continue
         finest = min(done, key=lambda r: (r["l0"], r["viscous_capillary"]))
@@ -81,7 +87,7 @@ def plot(runs, path):
             ax.scatter(r["wall_time_per_drop_s"], abs(r[key]) * 100, marker="o" if r["dim"] == 3 else "s")
             ax.annotate(r["name"], (r["wall_time_per_drop_s"], abs(r[key]) * 100), fontsize=7)
         if not shown:
-            ax.text(0.5, 0.5, f"no run has detached a drop yet\n({len(runs)} run(s) measured: "
+            ax.text(0.5, 0.5, f"no drop has grown to detachment yet\n({len(runs)} run(s) measured: "
                     f"docs/benchmarks/catheter.json)", ha="center", va="center", transform=ax.transAxes)
         else:
             ax.set_xscale("log")
