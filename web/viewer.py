@@ -27,10 +27,9 @@ PRESETS = {   # resolution presets of the submit form: the shipped catheter case
     "standard": "catheter_coarse_3d",
     "fine": "catheter_paper_3d",
 }
-# measured on the 2-core development machine: catheter_preview_3d ran 919 steps in 103 s, with the spec's particle
-# estimate (case.estimate_particles(), 15,967: it counts the whole wall) 1.42e5 estimated particle-steps/s, and a
-# mean step of 0.1657 s / 919 (docs/catheter.md, Cost)
-PARTICLE_STEPS_PER_S = 1.42e5
+# measured on the 2-core development machine: catheter_preview_3d, 8,596 particles at the end (the spec's estimate:
+# 8,515) x 919 steps in 103 s, 7.6e4 particle-steps/s, and a mean step of 0.1657 s / 919 (docs/catheter.md, Cost)
+PARTICLE_STEPS_PER_S = 7.6e4
 PREVIEW_DT_S, PREVIEW_L0_M = 0.1657 / 919, 1.6667e-4     # its mean step; the capillary limit scales as l0^1.5
 
 

@@ -420,16 +420,18 @@ class CatheterInjectionCase(CaseBase):
         return {"the drop's size (diameter of Tate's volume)": diameter}
 
     def estimate_particles(self):
+        """The most particles the run can hold: the tube (wall and bore), the pre-fill or the ambient's tank, and
+        all the liquid injected by the end time, as if no drop were removed."""
         d, l0 = self.numerics.dimension, self.numerics.l0
         r_out = 0.5 * self.tube.outer_diameter
         tube = (math.pi * r_out ** 2 if d == 3 else 2 * r_out) * self.tube.length / l0 ** d
-        prefill = self.prefill_volume / l0 ** d
+        injected = self.flow_rate() * self.numerics.end_time / l0 ** d
         if self.ambient_model == "reduced_gravity":
-            return int(tube + 2 * prefill)
+            return int(tube + self.prefill_volume / l0 ** d + injected)
         layers = wall_layers(self.numerics, True)
         across = self.domain_width / l0 + 2 * layers
         height = (self.depth_below_tip + self.tank_top()) / l0 + layers
-        return int(across ** (d - 1) * height + tube)
+        return int(across ** (d - 1) * height + tube + injected)
 
     @model_validator(mode="after")
     def _catheter_checks(self):

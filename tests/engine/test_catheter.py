@@ -144,3 +144,13 @@ def test_a_uniform_profile_and_a_flow_rate_carry_the_same_q():
     assert speed.sum() * case.numerics.l0 ** 2 == pytest.approx(mean.flow_rate(), rel=1e-12)
     parabolic = build_scene(mean).inflow.speed
     assert parabolic.max() > speed[0] > parabolic.min()
+
+
+def test_the_particle_estimate_counts_the_scene_and_the_injected_liquid():
+    """The estimate (limits, run-time estimates) is the scene at the start plus the liquid injected by the end."""
+    case = load_case(CASES / "catheter_preview_3d.yaml", ["numerics.end_time=1e-3", "numerics.output_interval=1e-3"])
+    built = build_scene(case).particles.count
+    assert abs(case.estimate_particles() / built - 1) < 0.15, (case.estimate_particles(), built)
+    later = load_case(CASES / "catheter_preview_3d.yaml", ["numerics.end_time=10.001"])
+    added = case.flow_rate() * 10.0 / case.numerics.l0 ** 3
+    assert later.estimate_particles() - case.estimate_particles() == pytest.approx(added, abs=1)
