@@ -54,7 +54,8 @@ def measure(name, case_file, overrides, workdir):
         "mean_drop_volume_m3": metrics["mean_drop_volume_m3"], "mean_drop_interval_s": metrics["mean_drop_interval_s"],
         "first_drop": metrics["drops"][0] if drops else None,
         "prefill_volume_m3": case.prefill_volume,
-        "drop_is_prefill": bool(drops) and metrics["drops"][0]["volume_m3"] >= 0.95 * case.prefill_volume,
+        # the first drop fell before injection had added 5 % to the pre-fill: it is the pre-fill falling off
+        "drop_is_prefill": bool(drops) and case.flow_rate() * metrics["drops"][0]["time_s"] < 0.05 * case.prefill_volume,
         "mass_balance_error_rel": metrics["mass_balance_error_rel"],
         "ms_per_step": {k: 1e3 * v / max(1, summary["steps"]) for k, v in summary["timing_s"].items()},
     }

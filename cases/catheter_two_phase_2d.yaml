@@ -1,6 +1,6 @@
-# The catheter preview with the water as particles: an open tank around the tube, filled to 3 mm above the tip
+# The planar catheter case (catheter_planar_2d) with the water as particles: an open tank around the tube, filled to 3 mm above the tip
 # (the free surface takes up the injected volume), two-phase tension and wettability as in issue 3. About
-# 6.4 times the particles of the reduced-gravity preview. Measured: it fails at t = 0.035 s, when a water particle
+# 6.4 times the particles of the reduced-gravity planar case. Measured: it fails at t = 0.035 s, when a water particle
 # leaves the water's free surface at 0.59 m/s; docs/catheter.md.
 kind: catheter_injection
 description: 2D catheter case with the water as particles in an open tank (true two-phase flow).

@@ -70,7 +70,7 @@ def test_the_preview_runs_and_keeps_the_injected_mass(preview):
     assert abs(summary["metrics"]["mass_balance_error_rel"]) < 0.01
     with h5py.File(out, "r") as f:
         counts = f["VTKHDF/NumberOfPoints"][:]
-    assert counts[-1] != counts[0]       # particles entered (inflow) and left (the removed drop)
+    assert counts[-1] > counts[0]       # the inflow added particles (the run stops before the drop is removed)
 
 
 def test_the_preview_detaches_a_drop_reported_in_the_file_the_json_and_the_terminal(preview):
