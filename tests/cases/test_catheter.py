@@ -1,5 +1,7 @@
 """The catheter experiment end to end (issue 4): drops are detected once, reported everywhere, and mass is kept;
 the quick preview detaches a drop."""
+import json
+
 import h5py
 import numpy as np
 import pytest
@@ -79,6 +81,9 @@ def test_the_preview_detaches_a_drop_reported_in_the_file_the_json_and_the_termi
     assert len(drops) >= 1 and all(d["volume_m3"] > 0 for d in drops)
     assert summary["reason"] == "stopped after 1 detached drop (stop_after_drops)"
     assert "drop 1 detached at t = " in process.stderr
+    def refuse(constant):
+        raise ValueError(f"{constant} is not JSON")
+    json.loads(process.stdout.splitlines()[-1], parse_constant=refuse)     # strict JSON: an unmeasured angle is null
     with h5py.File(out, "r") as f:
         stored = f["events"][:]
     detached = stored[stored["kind"] == b"detachment"]
