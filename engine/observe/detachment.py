@@ -21,6 +21,7 @@ import math
 import numpy as np
 from numba import njit
 
+from engine.observe.references import harkins_brown_volume
 from engine.particles import FLUID
 from engine.simulate import Observer
 
@@ -219,5 +220,7 @@ class DetachmentProbe(Observer):
             "young_angle_deg": case.young_angle_deg(),
             "tube_contact_angle_deg": tube_contact_angle_deg(sim, self._liquid(sim)),
             "tate_volume_m3": case.tate_volume(),
+            "harkins_brown_volume_m3": harkins_brown_volume(0.5 * case.tube.outer_diameter, case.tension(),
+                                                            case.drop_weight_density())[0] if d == 3 else None,
             "time_offset_s": offset,
         }

@@ -22,3 +22,36 @@ def front_deviation(front, column_width, gravity):
         return None, 0
     simulated = np.interp(times[inside], front[:, 0], front[:, 1]) / column_width
     return float(np.abs(simulated - MARTIN_MOYCE_1952[inside, 1]).max()), int(inside.sum())
+
+
+# Harkins & Brown's correction of Tate's law as fitted by Heertjes et al. (1971): F(x) = 1/(2 pi Psi), x = r/V^(1/3)
+HARKINS_BROWN_FIT = (0.14782, 0.27896, -0.1662)
+HARKINS_BROWN_RANGE = (0.3, 1.2)
+
+
+def harkins_brown_factor(x):
+    """F(x) of the fit, for x = r/V^(1/3) inside HARKINS_BROWN_RANGE (PHYSICS 6, pendant drop)."""
+    a, b, c = HARKINS_BROWN_FIT
+    return a + b * x + c * x * x
+
+
+def harkins_brown_volume(radius, tension, weight_density):
+    """Volume (m^3) of a drop that falls from a tip of ``radius`` (m), by Tate's law with Harkins & Brown's
+    correction: V = sigma r / (drho g F(x)) with x = r/V^(1/3) (PHYSICS 6). ``weight_density`` is drho g (N/m^3).
+
+    Returns (V, x); (None, None) when no x inside the fit's range satisfies the law (the fit is not valid there).
+    """
+    def mismatch(x):        # x - r/V(x)^(1/3): increasing in x wherever F grows
+        return x - radius / (tension * radius / (weight_density * harkins_brown_factor(x))) ** (1.0 / 3.0)
+
+    low, high = HARKINS_BROWN_RANGE
+    if mismatch(low) > 0.0 or mismatch(high) < 0.0:
+        return None, None
+    for _ in range(60):
+        middle = 0.5 * (low + high)
+        if mismatch(middle) > 0.0:
+            high = middle
+        else:
+            low = middle
+    x = 0.5 * (low + high)
+    return tension * radius / (weight_density * harkins_brown_factor(x)), x

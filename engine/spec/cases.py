@@ -401,10 +401,14 @@ class CatheterInjectionCase(CaseBase):
     def tank_top(self) -> float:
         return self.ambient_level if self.ambient_level is not None else 0.5 * self.tube.length
 
+    def drop_weight_density(self) -> float:
+        """|rho_l - rho_a| g (N/m^3): the weight per volume of a drop, net of buoyancy."""
+        return abs(self.liquid.density - self.ambient.density) * self.gravity
+
     def tate_volume(self) -> float:
         """Ideal Tate volume (m^3; in 2D m^2 per metre of depth) of a drop hanging from the outer rim (PHYSICS 6):
         2 pi r_out sigma/(drho g) in 3D, 2 sigma/(drho g) in 2D. A reference, not a prediction."""
-        weight = abs(self.liquid.density - self.ambient.density) * self.gravity
+        weight = self.drop_weight_density()
         if weight == 0.0:
             return math.inf
         if self.numerics.dimension == 2:

@@ -154,3 +154,31 @@ def test_the_particle_estimate_counts_the_scene_and_the_injected_liquid():
     later = load_case(CASES / "catheter_preview_3d.yaml", ["numerics.end_time=10.001"])
     added = case.flow_rate() * 10.0 / case.numerics.l0 ** 3
     assert later.estimate_particles() - case.estimate_particles() == pytest.approx(added, abs=1)
+
+
+# Harkins & Brown's Psi at x = r/V^(1/3) (PHYSICS 6): the fit F = 1/(2 pi Psi) reproduces the table within 0.5 %
+HARKINS_BROWN_PSI = {0.3: 0.735, 0.5: 0.648, 0.8: 0.601, 1.0: 0.611, 1.2: 0.654}
+
+
+@pytest.mark.parametrize("x", sorted(HARKINS_BROWN_PSI))
+def test_the_harkins_brown_fit_follows_the_table(x):
+    from engine.observe.references import harkins_brown_factor
+    assert 1.0 / (2 * math.pi * harkins_brown_factor(x)) == pytest.approx(HARKINS_BROWN_PSI[x], rel=5e-3)
+
+
+def test_the_corrected_tate_volume_is_self_consistent_and_refused_outside_the_fit():
+    from engine.observe.references import harkins_brown_factor, harkins_brown_volume
+    radius, tension, weight = 5e-4, 10.8e-3, 1178.8 * 9.81
+    volume, x = harkins_brown_volume(radius, tension, weight)
+    assert x == pytest.approx(radius / volume ** (1 / 3), rel=1e-9)
+    assert volume == pytest.approx(tension * radius / (weight * harkins_brown_factor(x)), rel=1e-12)
+    ideal = 2 * math.pi * radius * tension / weight
+    assert 0.6 < volume / ideal < 0.75      # Psi between 0.60 and 0.74 over the fit's range
+    # the paper's drop in water is too large for the fit (x = 0.19): no figure rather than an extrapolated one
+    assert harkins_brown_volume(radius, tension, 180.0 * 9.81) == (None, None)
+
+
+def test_the_tate_case_reports_both_tate_volumes():
+    case = load_case(CASES / "tate_check_3d.yaml")
+    assert case.tate_volume() == pytest.approx(2 * math.pi * 5e-4 * 10.8e-3 / ((1180.0 - 1.2) * 9.81), rel=1e-9)
+    assert case.young_angle_deg() == pytest.approx(26.08, abs=0.01)

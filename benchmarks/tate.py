@@ -1,0 +1,137 @@
+"""Tate's-law check (issue 4, PHYSICS 6): the volume of a drop grown by injection until it falls, against Tate's
+ideal volume 2 pi r sigma/(drho g) and Harkins & Brown's correction, at three tensions and at half the flow rate.
+
+Each run is cases/tate_check_3d.yaml with the tension and both tube energies scaled by the same factor k (so
+Young's angle stays 26 deg) and the flow rate by k^2 (so the growth time against the viscous time mu r/sigma
+stays the same). One more run halves the flow rate at k = 1: a quasi-static drop does not depend on it. Runs are
+saved one by one, so an interrupted benchmark keeps what it measured.
+
+Writes docs/benchmarks/tate.json and docs/benchmarks/tate.png.
+Usage: python benchmarks/tate.py [--only NAME ...] [--list]
+"""
+import argparse
+import json
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from engine.runner import run_case  # noqa: E402
+from engine.spec import load_case  # noqa: E402
+
+CASE = ROOT / "cases" / "tate_check_3d.yaml"
+OUT = ROOT / "docs" / "benchmarks" / "tate.json"
+
+# name: (energy factor k, flow-rate factor on top of k^2, end time in s, further overrides). The first three
+# make the check; the others change one thing at k = 1 to find what sets the volume.
+RUNS = {
+    "k-1": (1.0, 1.0, 3.0, []),
+    "k-0.667": (2.0 / 3.0, 1.0, 4.5, []),
+    "k-0.5": (0.5, 1.0, 6.0, []),
+    "k-1-half-flow": (1.0, 0.5, 6.0, []),
+    "k-1-half-flow-c2-0.05": (1.0, 0.5, 6.0, ["numerics.time_step.viscous_capillary=0.05"]),
+    "k-1-viscosity-0.3": (1.0, 1.0, 3.0, ["liquid.viscosity=0.3"]),
+    "k-1-young-110": (1.0, 1.0, 3.0, ["solid.surface_energy=6.306e-3", "solid_liquid_energy=10e-3"]),
+    "k-1-l0-1.25e-4": (1.0, 1.0, 3.0, ["numerics.l0=1.25e-4"]),
+}
+CHECK = ("k-1", "k-0.667", "k-0.5")
+
+
+def overrides_for(k, flow_factor, end_time, extra):
+    base = load_case(CASE)
+    return [f"interfacial_tension={base.interfacial_tension * k!r}",
+            f"solid.surface_energy={base.solid.surface_energy * k!r}",
+            f"solid_liquid_energy={base.solid_liquid_energy * k!r}",
+            f"injection.flow_rate={base.injection.flow_rate * k * k * flow_factor!r}",
+            f"numerics.end_time={end_time!r}", *extra]
+
+
+def measure(name, k, flow_factor, end_time, extra, workdir):
+    overrides = overrides_for(k, flow_factor, end_time, extra)
+    case = load_case(CASE, overrides)
+    started = time.perf_counter()
+    outcome = run_case(case, Path(workdir) / f"{name}.h5")
+    wall = time.perf_counter() - started
+    summary, metrics = outcome.summary, outcome.summary["metrics"]
+    drop = metrics["drops"][0] if metrics["drops"] else None
+    tate, corrected = metrics["tate_volume_m3"], metrics["harkins_brown_volume_m3"]
+    volume = drop["volume_m3"] if drop else None
+    return {
+        "name": name, "overrides": overrides, "status": outcome.status, "reason": outcome.reason,
+        "dim": case.numerics.dimension, "l0": case.numerics.l0, "energy_factor": k,
+        "tension_n_m": case.tension(), "flow_rate_m3_s": case.flow_rate(), "viscosity_pa_s": case.liquid.viscosity,
+        "young_angle_deg": case.young_angle_deg(),
+        "viscous_time_s": case.liquid.viscosity * 0.5 * case.tube.outer_diameter / case.tension(),
+        "particles": summary["particles"], "steps": summary["steps"], "sim_time_s": summary["sim_time_s"],
+        "wall_time_s": wall, "drop_volume_m3": volume, "drop_time_s": drop["time_s"] if drop else None,
+        "tate_volume_m3": tate, "harkins_brown_volume_m3": corrected,
+        "volume_over_tate": volume / tate if volume else None,
+        "volume_over_harkins_brown": volume / corrected if volume and corrected else None,
+        "satellites": metrics["satellites"], "mass_balance_error_rel": metrics["mass_balance_error_rel"],
+    }
+
+
+def plot(runs, path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+    from engine.observe.references import harkins_brown_volume
+    base = load_case(CASE)
+    fig, ax = plt.subplots(figsize=(6.4, 4.4))
+    sigma = np.linspace(0.4, 1.1, 50) * base.tension()
+    r, weight = 0.5 * base.tube.outer_diameter, base.drop_weight_density()
+    ax.plot(sigma * 1e3, 2 * np.pi * r * sigma / weight * 1e9, "k--", label="Tate, ideal")
+    corrected = [harkins_brown_volume(r, s, weight)[0] for s in sigma]
+    ax.plot(sigma * 1e3, np.array(corrected, dtype=float) * 1e9, "k-", label="Tate with Harkins-Brown")
+    check = [x for x in runs if x["name"] in CHECK and x["drop_volume_m3"]]
+    ax.scatter([x["tension_n_m"] * 1e3 for x in check], [x["drop_volume_m3"] * 1e9 for x in check], marker="o",
+               s=40, zorder=3, label="simulated: tension and tube energies x k, flow rate x k^2")
+    variants = [x for x in runs if x["name"] not in CHECK]
+    for x in variants:
+        if x["drop_volume_m3"]:
+            ax.scatter(x["tension_n_m"] * 1e3, x["drop_volume_m3"] * 1e9, marker="^", s=30, zorder=3)
+            text = x["name"]
+        else:
+            text = f"{x['name']}: {x['status']} at {x['sim_time_s']:.2g} s, no drop"
+        y = x["drop_volume_m3"] * 1e9 if x["drop_volume_m3"] else 0.3 + 0.4 * variants.index(x)
+        ax.annotate(text, (x["tension_n_m"] * 1e3, y), fontsize=7, xytext=(4, 0), textcoords="offset points")
+    ax.set_xlabel("tension sigma (mN/m)")
+    ax.set_ylabel("detached volume (mm^3 = 1e-9 m^3)")
+    ax.set_title(f"Tate's law, 3D, l0 = {base.numerics.l0 * 1e3:.3g} mm, OD {base.tube.outer_diameter * 1e3:g} mm")
+    ax.set_ylim(bottom=0)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--only", nargs="*", help="names of the runs to (re)measure; the others are kept")
+    parser.add_argument("--list", action="store_true", help="list the runs and exit")
+    args = parser.parse_args()
+    if args.list:
+        for name, settings in RUNS.items():
+            print(name, " ".join(overrides_for(*settings)))
+        return
+    previous = json.loads(OUT.read_text())["runs"] if OUT.exists() else []
+    runs = {r["name"]: r for r in previous if r["name"] in RUNS}
+    with tempfile.TemporaryDirectory() as workdir:
+        for name, settings in RUNS.items():
+            if args.only is not None and name not in args.only:
+                continue
+            print(f"{name}: {' '.join(overrides_for(*settings))}", flush=True)
+            runs[name] = r = measure(name, *settings, workdir)
+            print(f"  {r['status']} {r['reason']}: volume {r['drop_volume_m3']} m^3 at {r['drop_time_s']} s, "
+                  f"{r['volume_over_tate']} x Tate, {r['volume_over_harkins_brown']} x Harkins-Brown, "
+                  f"{r['wall_time_s']:.0f} s wall, {r['steps']} steps", flush=True)
+            OUT.write_text(json.dumps({"machine": {"cores": 2, "note": "shared 2-core machine"},
+                                       "runs": [runs[n] for n in RUNS if n in runs]}, indent=1))
+    plot([runs[n] for n in RUNS if n in runs], OUT.with_suffix(".png"))
+
+
+if __name__ == "__main__":
+    main()
