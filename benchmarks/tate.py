@@ -1,10 +1,11 @@
 """Tate's-law check (issue 4, PHYSICS 6): the volume of a drop grown by injection until it falls, against Tate's
-ideal volume 2 pi r sigma/(drho g) and Harkins & Brown's correction, at three tensions and at half the flow rate.
+ideal volume 2 pi r sigma/(drho g) and Harkins & Brown's correction, at three tensions.
 
 Each run is cases/tate_check_3d.yaml with the tension and both tube energies scaled by the same factor k (so
 Young's angle stays 26 deg) and the flow rate by k^2 (so the growth time against the viscous time mu r/sigma
-stays the same). One more run halves the flow rate at k = 1: a quasi-static drop does not depend on it. Runs are
-saved one by one, so an interrupted benchmark keeps what it measured.
+stays the same). The other runs change one thing at k = 1 (flow rate, viscosity, wetting, spacing) to find what
+sets the volume; a quasi-static drop would depend on the tension only. Runs are saved one by one, so an
+interrupted benchmark keeps what it measured (docs/catheter.md, "Tate's law").
 
 Writes docs/benchmarks/tate.json and docs/benchmarks/tate.png.
 Usage: python benchmarks/tate.py [--only NAME ...] [--list]
@@ -103,6 +104,7 @@ def plot(runs, path):
     ax.set_ylabel("detached volume (mm^3 = 1e-9 m^3)")
     ax.set_title(f"Tate's law, 3D, l0 = {base.numerics.l0 * 1e3:.3g} mm, OD {base.tube.outer_diameter * 1e3:g} mm")
     ax.set_ylim(bottom=0)
+    ax.set_xlim(sigma[0] * 1e3 - 0.5, sigma[-1] * 1e3 + 2.5)     # room for the labels
     ax.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
