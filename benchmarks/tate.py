@@ -37,7 +37,13 @@ RUNS = {
     "k-1-viscosity-0.3": (1.0, 1.0, 3.0, ["liquid.viscosity=0.3"]),
     "k-1-young-110": (1.0, 1.0, 3.0, ["solid.surface_energy=6.306e-3", "solid_liquid_energy=10e-3"]),
     "k-1-l0-1.25e-4": (1.0, 1.0, 3.0, ["numerics.l0=1.25e-4"]),
+    # the time step: no viscous relief of the capillary limit (c2 = 0), then c1 halved twice
+    "k-1-c2-0": (1.0, 1.0, 3.0, ["numerics.time_step.viscous_capillary=0"]),
+    "k-1-c2-0-c1-0.125": (1.0, 1.0, 3.0, ["numerics.time_step.viscous_capillary=0", "numerics.time_step.capillary=0.125"]),
+    "k-1-c2-0-c1-0.0625": (1.0, 1.0, 3.0, ["numerics.time_step.viscous_capillary=0",
+                                           "numerics.time_step.capillary=0.0625"]),
 }
+STEP_SERIES = ("k-1", "k-1-c2-0", "k-1-c2-0-c1-0.125", "k-1-c2-0-c1-0.0625")
 CHECK = ("k-1", "k-0.667", "k-0.5")
 
 
@@ -82,7 +88,7 @@ def plot(runs, path):
     import numpy as np
     from engine.observe.references import harkins_brown_volume
     base = load_case(CASE)
-    fig, ax = plt.subplots(figsize=(6.4, 4.4))
+    fig, (ax, steps) = plt.subplots(1, 2, figsize=(12, 4.6))
     sigma = np.linspace(0.4, 1.1, 50) * base.tension()
     r, weight = 0.5 * base.tube.outer_diameter, base.drop_weight_density()
     ax.plot(sigma * 1e3, 2 * np.pi * r * sigma / weight * 1e9, "k--", label="Tate, ideal")
@@ -91,7 +97,7 @@ def plot(runs, path):
     check = [x for x in runs if x["name"] in CHECK and x["drop_volume_m3"]]
     ax.scatter([x["tension_n_m"] * 1e3 for x in check], [x["drop_volume_m3"] * 1e9 for x in check], marker="o",
                s=40, zorder=3, label="simulated: tension and tube energies x k, flow rate x k^2")
-    variants = [x for x in runs if x["name"] not in CHECK]
+    variants = [x for x in runs if x["name"] not in CHECK + STEP_SERIES]
     for x in variants:
         if x["drop_volume_m3"]:
             ax.scatter(x["tension_n_m"] * 1e3, x["drop_volume_m3"] * 1e9, marker="^", s=30, zorder=3)
@@ -106,6 +112,23 @@ def plot(runs, path):
     ax.set_ylim(bottom=0)
     ax.set_xlim(sigma[0] * 1e3 - 0.5, sigma[-1] * 1e3 + 2.5)     # room for the labels
     ax.legend(fontsize=8)
+    series = [x for x in runs if x["name"] in STEP_SERIES and x["drop_volume_m3"]]
+    if series:
+        dts = [x["sim_time_s"] / x["steps"] for x in series]
+        steps.plot(np.array(dts) * 1e6, [x["drop_volume_m3"] * 1e9 for x in series], "o-",
+                   label="simulated, k = 1")
+        for x, dt in zip(series, dts):
+            steps.annotate(x["name"], (dt * 1e6, x["drop_volume_m3"] * 1e9), fontsize=7, xytext=(4, -8),
+                           textcoords="offset points")
+        ideal = series[0]["tate_volume_m3"] * 1e9
+        steps.axhline(ideal, color="k", ls="--", label="Tate, ideal")
+        steps.axhline(series[0]["harkins_brown_volume_m3"] * 1e9, color="k", label="Tate with Harkins-Brown")
+        steps.set_xlim(left=0)
+        steps.set_ylim(bottom=0)
+        steps.legend(fontsize=8)
+    steps.set_xlabel("mean time step (us)")
+    steps.set_ylabel("detached volume (mm^3 = 1e-9 m^3)")
+    steps.set_title("The same drop against the time step (sigma = 10.8 mN/m)")
     fig.tight_layout()
     fig.savefig(path, dpi=110)
 
