@@ -3,8 +3,9 @@ ideal volume 2 pi r sigma/(drho g) and Harkins & Brown's correction, at three te
 
 Each run is cases/tate_check_3d.yaml with the tension and both tube energies scaled by the same factor k (so
 Young's angle stays 26 deg) and the flow rate by k^2 (so the growth time against the viscous time mu r/sigma
-stays the same). The other runs change one thing at k = 1 (flow rate, viscosity, wetting, spacing) to find what
-sets the volume; a quasi-static drop would depend on the tension only. Runs are saved one by one, so an
+stays the same). The other runs change one setting at k = 1 (flow rate, viscosity, wetting, spacing, time step;
+the half-flow rerun also halves c2) to find what sets the volume; a quasi-static drop would depend on the
+tension only. Runs are saved one by one, so an
 interrupted benchmark keeps what it measured (docs/catheter.md, "Tate's law").
 
 Writes docs/benchmarks/tate.json and docs/benchmarks/tate.png.
@@ -122,13 +123,14 @@ def plot(runs, path):
                            textcoords="offset points")
         ideal = series[0]["tate_volume_m3"] * 1e9
         steps.axhline(ideal, color="k", ls="--", label="Tate, ideal")
-        steps.axhline(series[0]["harkins_brown_volume_m3"] * 1e9, color="k", label="Tate with Harkins-Brown")
+        if series[0]["harkins_brown_volume_m3"]:
+            steps.axhline(series[0]["harkins_brown_volume_m3"] * 1e9, color="k", label="Tate with Harkins-Brown")
         steps.set_xlim(left=0)
         steps.set_ylim(bottom=0)
         steps.legend(fontsize=8)
     steps.set_xlabel("mean time step (us)")
     steps.set_ylabel("detached volume (mm^3 = 1e-9 m^3)")
-    steps.set_title("The same drop against the time step (sigma = 10.8 mN/m)")
+    steps.set_title(f"The same drop against the time step (sigma = {base.tension() * 1e3:g} mN/m)")
     fig.tight_layout()
     fig.savefig(path, dpi=110)
 
@@ -138,6 +140,9 @@ def main():
     parser.add_argument("--only", nargs="*", help="names of the runs to (re)measure; the others are kept")
     parser.add_argument("--list", action="store_true", help="list the runs and exit")
     args = parser.parse_args()
+    unknown = set(args.only or ()) - set(RUNS)
+    if unknown:
+        parser.error(f"unknown run(s): {', '.join(sorted(unknown))} (see --list)")
     if args.list:
         for name, settings in RUNS.items():
             print(name, " ".join(overrides_for(*settings)))

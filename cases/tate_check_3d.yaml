@@ -3,7 +3,9 @@
 # so that the drop is small: about 3e-9 m^3 at the paper's 10.8 mN/m, which puts x = r/V^(1/3) = 0.40 inside
 # Harkins & Brown's fitted range (0.3-1.2; a drop in water, 1.9e-8 m^3, has x = 0.19) and keeps a run to a few
 # minutes on 2 cores. benchmarks/tate.py runs it at three tensions (all three energies scaled together, so
-# Young's angle stays 26 deg) and at half the flow rate, against Tate's law with the Harkins-Brown correction.
+# Young's angle stays 26 deg) against Tate's law with the Harkins-Brown correction, and with one setting
+# changed at a time (flow rate, viscosity, wetting, spacing, time step). The volume it gives is proportional
+# to the time step (docs/catheter.md, "Tate's law"): a measurement of the engine, not a converged answer.
 kind: catheter_injection
 description: Tate's-law check, SCR780 from the PTFE tube into an air-like ambient, one drop grown by injection.
 liquid: scr780

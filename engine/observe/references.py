@@ -39,9 +39,13 @@ def harkins_brown_volume(radius, tension, weight_density):
     """Volume (m^3) of a drop that falls from a tip of ``radius`` (m), by Tate's law with Harkins & Brown's
     correction: V = sigma r / (drho g F(x)) with x = r/V^(1/3) (PHYSICS 6). ``weight_density`` is drho g (N/m^3).
 
-    Returns (V, x); (None, None) when no x inside the fit's range satisfies the law (the fit is not valid there).
+    Returns (V, x); (None, None) when no x inside the fit's range satisfies the law (the fit is not valid there)
+    or the drop weighs nothing.
     """
-    def mismatch(x):        # x - r/V(x)^(1/3): increasing in x wherever F grows
+    if weight_density <= 0.0:
+        return None, None
+
+    def mismatch(x):        # x - r/V(x)^(1/3), increasing in x over the range (x F'/(3F) < 1 there)
         return x - radius / (tension * radius / (weight_density * harkins_brown_factor(x))) ** (1.0 / 3.0)
 
     low, high = HARKINS_BROWN_RANGE

@@ -156,7 +156,8 @@ def test_the_particle_estimate_counts_the_scene_and_the_injected_liquid():
     assert later.estimate_particles() - case.estimate_particles() == pytest.approx(added, abs=1)
 
 
-# Harkins & Brown's Psi at x = r/V^(1/3) (PHYSICS 6): the fit F = 1/(2 pi Psi) reproduces the table within 0.5 %
+# Psi at x = r/V^(1/3) as PHYSICS 6 tabulates it: the fit F = 1/(2 pi Psi) must reproduce the table (a check of
+# the transcribed coefficients, within the table's three digits)
 HARKINS_BROWN_PSI = {0.3: 0.735, 0.5: 0.648, 0.8: 0.601, 1.0: 0.611, 1.2: 0.654}
 
 
@@ -166,19 +167,34 @@ def test_the_harkins_brown_fit_follows_the_table(x):
     assert 1.0 / (2 * math.pi * harkins_brown_factor(x)) == pytest.approx(HARKINS_BROWN_PSI[x], rel=5e-3)
 
 
-def test_the_corrected_tate_volume_is_self_consistent_and_refused_outside_the_fit():
+@pytest.mark.parametrize("x", [0.31, 0.5, 0.84, 1.19])
+def test_the_corrected_tate_volume_solves_the_implicit_law(x):
+    """Round trip: choose a drop of volume V0 whose x is given, derive the tension the law needs to hold it, and
+    ask for the volume at that tension; the solver must find V0 again."""
     from engine.observe.references import harkins_brown_factor, harkins_brown_volume
-    radius, tension, weight = 5e-4, 10.8e-3, 1178.8 * 9.81
-    volume, x = harkins_brown_volume(radius, tension, weight)
-    assert x == pytest.approx(radius / volume ** (1 / 3), rel=1e-9)
-    assert volume == pytest.approx(tension * radius / (weight * harkins_brown_factor(x)), rel=1e-12)
-    ideal = 2 * math.pi * radius * tension / weight
-    assert 0.6 < volume / ideal < 0.75      # Psi between 0.60 and 0.74 over the fit's range
-    # the paper's drop in water is too large for the fit (x = 0.19): no figure rather than an extrapolated one
+    radius, weight = 5e-4, 1178.8 * 9.81
+    volume = (radius / x) ** 3
+    tension = volume * weight * harkins_brown_factor(x) / radius
+    found, found_x = harkins_brown_volume(radius, tension, weight)
+    assert found == pytest.approx(volume, rel=1e-9) and found_x == pytest.approx(x, rel=1e-9)
+
+
+def test_the_corrected_tate_volume_is_refused_outside_the_fit():
+    from engine.observe.references import harkins_brown_volume
+    radius, tension = 5e-4, 10.8e-3
+    # the paper's drop in water is too large for the fit (x = 0.19); a drop that weighs nothing has no volume
     assert harkins_brown_volume(radius, tension, 180.0 * 9.81) == (None, None)
+    assert harkins_brown_volume(radius, tension, 0.0) == (None, None)
+    # a wide tip and a weak tension: the drop would be smaller than the tip (x above 1.2)
+    assert harkins_brown_volume(5e-3, 1e-4, 1178.8 * 9.81) == (None, None)
 
 
 def test_the_tate_case_reports_both_tate_volumes():
+    from engine.observe.references import harkins_brown_volume
     case = load_case(CASES / "tate_check_3d.yaml")
-    assert case.tate_volume() == pytest.approx(2 * math.pi * 5e-4 * 10.8e-3 / ((1180.0 - 1.2) * 9.81), rel=1e-9)
+    weight = (1180.0 - 1.2) * 9.81
+    assert case.drop_weight_density() == pytest.approx(weight, rel=1e-12)
+    assert case.tate_volume() == pytest.approx(2 * math.pi * 5e-4 * 10.8e-3 / weight, rel=1e-9)
+    volume, x = harkins_brown_volume(0.5 * case.tube.outer_diameter, case.tension(), case.drop_weight_density())
+    assert volume == pytest.approx(2.01e-9, rel=5e-3) and x == pytest.approx(0.396, abs=2e-3)
     assert case.young_angle_deg() == pytest.approx(26.08, abs=0.01)
