@@ -9,10 +9,8 @@ benchmark keeps what it measured.
 Writes docs/benchmarks/catheter.json and docs/benchmarks/catheter.png.
 Usage: python benchmarks/catheter.py [--only NAME ...] [--list]
 """
-import argparse
 import json
 import sys
-import tempfile
 import time
 from pathlib import Path
 
@@ -21,6 +19,7 @@ sys.path.insert(0, str(ROOT))
 
 from engine.runner import run_case  # noqa: E402
 from engine.spec import load_case  # noqa: E402
+from named_runs import measure_named_runs  # noqa: E402
 
 EXPERIMENT_VOLUME_M3, EXPERIMENT_INTERVAL_S = 1.80e-8, 10.48
 OUT = ROOT / "docs" / "benchmarks" / "catheter.json"
@@ -99,33 +98,22 @@ def plot(runs, path):
     fig.savefig(path, dpi=110)
 
 
+def save(rows):
+    add_errors(rows)
+    OUT.write_text(json.dumps({"machine": {"cores": 2, "note": "shared 2-core machine"},
+                               "experiment": {"volume_m3": EXPERIMENT_VOLUME_M3, "interval_s": EXPERIMENT_INTERVAL_S},
+                               "runs": rows}, indent=1))
+
+
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--only", nargs="*", help="names of the runs to (re)measure; the others are kept")
-    parser.add_argument("--list", action="store_true", help="list the runs and exit")
-    args = parser.parse_args()
-    if args.list:
-        for name, (case_file, overrides) in RUNS.items():
-            print(name, case_file, " ".join(overrides))
-        return
-    previous = json.loads(OUT.read_text())["runs"] if OUT.exists() else []
-    runs = {r["name"]: r for r in previous if r["name"] in RUNS}
-    with tempfile.TemporaryDirectory() as workdir:
-        for name, (case_file, overrides) in RUNS.items():
-            if args.only is not None and name not in args.only:
-                continue
-            print(f"{name}: {case_file} {' '.join(overrides)}", flush=True)
-            runs[name] = measure(name, case_file, overrides, workdir)
-            r = runs[name]
-            print(f"  {r['status']} {r['reason']}: {r['drops']} drops, volume {r['mean_drop_volume_m3']}, "
-                  f"{r['wall_time_s']:.0f} s wall, {r['steps']} steps", flush=True)
-            ordered = [runs[n] for n in RUNS if n in runs]
-            add_errors(ordered)
-            OUT.write_text(json.dumps({"machine": {"cores": 2, "note": "shared 2-core machine"},
-                                       "experiment": {"volume_m3": EXPERIMENT_VOLUME_M3,
-                                                      "interval_s": EXPERIMENT_INTERVAL_S},
-                                       "runs": ordered}, indent=1))
-    plot([runs[n] for n in RUNS if n in runs], OUT.with_suffix(".png"))
+    rows = measure_named_runs(
+        __doc__.splitlines()[0], list(RUNS), lambda name: f"{RUNS[name][0]} {' '.join(RUNS[name][1])}",
+        lambda name, workdir: measure(name, *RUNS[name], workdir),
+        lambda r: (f"{r['status']} {r['reason']}: {r['drops']} drops, volume {r['mean_drop_volume_m3']}, "
+                   f"{r['wall_time_s']:.0f} s wall, {r['steps']} steps"),
+        save, OUT)
+    if rows is not None:
+        plot(rows, OUT.with_suffix(".png"))
 
 
 if __name__ == "__main__":

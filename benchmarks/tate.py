@@ -11,10 +11,8 @@ interrupted benchmark keeps what it measured (docs/catheter.md, "Tate's law").
 Writes docs/benchmarks/tate.json and docs/benchmarks/tate.png.
 Usage: python benchmarks/tate.py [--only NAME ...] [--list]
 """
-import argparse
 import json
 import sys
-import tempfile
 import time
 from pathlib import Path
 
@@ -23,6 +21,7 @@ sys.path.insert(0, str(ROOT))
 
 from engine.runner import run_case  # noqa: E402
 from engine.spec import load_case  # noqa: E402
+from named_runs import measure_named_runs  # noqa: E402
 
 CASE = ROOT / "cases" / "tate_check_3d.yaml"
 OUT = ROOT / "docs" / "benchmarks" / "tate.json"
@@ -136,31 +135,17 @@ def plot(runs, path):
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--only", nargs="*", help="names of the runs to (re)measure; the others are kept")
-    parser.add_argument("--list", action="store_true", help="list the runs and exit")
-    args = parser.parse_args()
-    unknown = set(args.only or ()) - set(RUNS)
-    if unknown:
-        parser.error(f"unknown run(s): {', '.join(sorted(unknown))} (see --list)")
-    if args.list:
-        for name, settings in RUNS.items():
-            print(name, " ".join(overrides_for(*settings)))
-        return
-    previous = json.loads(OUT.read_text())["runs"] if OUT.exists() else []
-    runs = {r["name"]: r for r in previous if r["name"] in RUNS}
-    with tempfile.TemporaryDirectory() as workdir:
-        for name, settings in RUNS.items():
-            if args.only is not None and name not in args.only:
-                continue
-            print(f"{name}: {' '.join(overrides_for(*settings))}", flush=True)
-            runs[name] = r = measure(name, *settings, workdir)
-            print(f"  {r['status']} {r['reason']}: volume {r['drop_volume_m3']} m^3 at {r['drop_time_s']} s, "
-                  f"{r['volume_over_tate']} x Tate, {r['volume_over_harkins_brown']} x Harkins-Brown, "
-                  f"{r['wall_time_s']:.0f} s wall, {r['steps']} steps", flush=True)
-            OUT.write_text(json.dumps({"machine": {"cores": 2, "note": "shared 2-core machine"},
-                                       "runs": [runs[n] for n in RUNS if n in runs]}, indent=1))
-    plot([runs[n] for n in RUNS if n in runs], OUT.with_suffix(".png"))
+    rows = measure_named_runs(
+        __doc__.splitlines()[0], list(RUNS), lambda name: " ".join(overrides_for(*RUNS[name])),
+        lambda name, workdir: measure(name, *RUNS[name], workdir),
+        lambda r: (f"{r['status']} {r['reason']}: volume {r['drop_volume_m3']} m^3 at {r['drop_time_s']} s, "
+                   f"{r['volume_over_tate']} x Tate, {r['volume_over_harkins_brown']} x Harkins-Brown, "
+                   f"{r['wall_time_s']:.0f} s wall, {r['steps']} steps"),
+        lambda rows: OUT.write_text(json.dumps({"machine": {"cores": 2, "note": "shared 2-core machine"},
+                                                "runs": rows}, indent=1)),
+        OUT)
+    if rows is not None:
+        plot(rows, OUT.with_suffix(".png"))
 
 
 if __name__ == "__main__":
