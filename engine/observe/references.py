@@ -45,8 +45,11 @@ def harkins_brown_volume(radius, tension, weight_density):
     if weight_density <= 0.0:
         return None, None
 
+    def volume(x):
+        return tension * radius / (weight_density * harkins_brown_factor(x))
+
     def mismatch(x):        # x - r/V(x)^(1/3), increasing in x over the range (x F'/(3F) < 1 there)
-        return x - radius / (tension * radius / (weight_density * harkins_brown_factor(x))) ** (1.0 / 3.0)
+        return x - radius / volume(x) ** (1.0 / 3.0)
 
     low, high = HARKINS_BROWN_RANGE
     if mismatch(low) > 0.0 or mismatch(high) < 0.0:
@@ -58,4 +61,4 @@ def harkins_brown_volume(radius, tension, weight_density):
         else:
             low = middle
     x = 0.5 * (low + high)
-    return tension * radius / (weight_density * harkins_brown_factor(x)), x
+    return volume(x), x

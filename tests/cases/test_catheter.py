@@ -84,6 +84,8 @@ def test_the_preview_detaches_a_drop_reported_in_the_file_the_json_and_the_termi
     def refuse(constant):
         raise ValueError(f"{constant} is not JSON")
     json.loads(process.stdout.splitlines()[-1], parse_constant=refuse)     # strict JSON: an unmeasured angle is null
+    # the paper's drop in water is outside Harkins & Brown's fit: no corrected Tate volume rather than a guess
+    assert summary["metrics"]["harkins_brown_volume_m3"] is None
     with h5py.File(out, "r") as f:
         stored = f["events"][:]
     detached = stored[stored["kind"] == b"detachment"]
@@ -110,3 +112,13 @@ def test_the_cli_prints_each_drop_beside_the_progress_bar():
     assert lines[0] == ("drop 1 detached at t = 1.25 s: volume 1.8e-08 m^3 (3888 particles), equivalent "
                         "diameter 3.25 mm")
     assert lines[1].startswith("satellite detached") and lines[2].startswith("drop 2 detached")
+
+
+def test_a_catheter_summary_carries_both_tate_volumes(run_case):
+    """The Tate case's summary: Tate's ideal volume and the Harkins-Brown one for its 0.5 mm rim (PHYSICS 6)."""
+    process, summary, _ = run_case(CASES / "tate_check_3d.yaml", "numerics.end_time=3e-4",
+                                   "numerics.output_interval=3e-4")
+    assert process.returncode == 0, process.stderr
+    m = summary["metrics"]
+    assert m["tate_volume_m3"] == pytest.approx(2.934e-9, rel=1e-3)
+    assert m["harkins_brown_volume_m3"] == pytest.approx(2.01e-9, rel=5e-3)

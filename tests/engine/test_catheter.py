@@ -189,7 +189,7 @@ def test_the_corrected_tate_volume_is_refused_outside_the_fit():
     assert harkins_brown_volume(5e-3, 1e-4, 1178.8 * 9.81) == (None, None)
 
 
-def test_the_tate_case_reports_both_tate_volumes():
+def test_the_tate_case_s_reference_volumes():
     from engine.observe.references import harkins_brown_volume
     case = load_case(CASES / "tate_check_3d.yaml")
     weight = (1180.0 - 1.2) * 9.81
