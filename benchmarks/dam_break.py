@@ -1,7 +1,8 @@
 """Dam break benchmark: run time against surge-front error over resolution (2D) plus one 3D point.
 
 Writes docs/benchmarks/dam_break.json (rows: dim, l0, particles, steps, wall_time_s, particle_steps_per_s,
-front_error_max, ms_per_step split, pressure iterations) and docs/benchmarks/dam_break.png.
+front_error_max against Martin & Moyce, front_error_original_mps_max against Koshizuka & Oka's MPS, ms_per_step
+split, pressure iterations) and docs/benchmarks/dam_break.png.
 Usage: python benchmarks/dam_break.py [--quick]
 """
 import argparse
@@ -39,6 +40,8 @@ def measure(case_file, overrides, workdir):
         "dim": s["dim"], "l0": case.numerics.l0, "particles": s["particles"], "steps": steps, "status": outcome.status,
         "wall_time_s": wall, "particle_steps_per_s": s["particles"] * steps / wall,
         "front_error_max": s["metrics"]["front_deviation_martin_moyce"] if outcome.status == "completed" else None,
+        "front_error_original_mps_max":
+            s["metrics"]["front_deviation_koshizuka_oka"] if outcome.status == "completed" else None,
         "ms_per_step": {part: 1e3 * seconds / steps for part, seconds in s["timing_s"].items()},
         "pressure_iterations_mean": float(iterations.mean()), "pressure_iterations_max": int(iterations.max()),
         "neighbour_builds": s["neighbour_builds"],
@@ -57,12 +60,15 @@ def plot(rows, path):
     for dim, marker in ((2, "o"), (3, "s")):
         sel = [r for r in rows if r["dim"] == dim and r["front_error_max"] is not None and "variant" not in r]
         left.plot([r["wall_time_s"] for r in sel], [r["front_error_max"] for r in sel], marker, ls="-",
-                  label=f"{dim}D")
+                  label=f"{dim}D against Martin & Moyce")
         for r in sel:
             left.annotate(f"l0={r['l0'] * 1e3:g} mm\n{r['particles']} p", (r["wall_time_s"], r["front_error_max"]),
                           fontsize=7)
+        sel = [r for r in sel if r.get("front_error_original_mps_max") is not None]
+        left.plot([r["wall_time_s"] for r in sel], [r["front_error_original_mps_max"] for r in sel], marker,
+                  ls=":", mfc="none", label=f"{dim}D against Koshizuka & Oka's MPS")
     left.axhline(0.15, color="k", ls="--", lw=0.8, label="bar 0.15")
-    left.set(xscale="log", xlabel="wall time (s), 2 cores", ylabel="max |Z/L - Martin & Moyce|, T <= 2.5",
+    left.set(xscale="log", xlabel="wall time (s), 2 cores", ylabel="max |Z/L - reference|, T <= 2.5",
              title="Dam break: run time against front error")
     left.legend()
     rows = [r for r in rows if "variant" not in r]

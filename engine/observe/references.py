@@ -7,21 +7,31 @@ import numpy as np
 MARTIN_MOYCE_1952 = np.array([(0.41, 1.11), (0.85, 1.22), (1.19, 1.44), (1.42, 1.67), (1.63, 1.89), (1.83, 2.11),
                               (1.98, 2.33), (2.19, 2.57), (2.31, 2.78), (2.50, 3.00)])
 
+# The original MPS on the same geometry (Koshizuka & Oka 1996, their surge-front figure), Z/L against T, for
+# T <= 2.5: points of the curve as digitised in the openmps benchmark data (koshizuka_oka_1996.csv), rounded to
+# 0.01 and thinned to about one per 0.1 of T. A cross-check of the method, not of the physics: it leads Martin &
+# Moyce by up to 0.33 Z/L itself.
+KOSHIZUKA_OKA_1996 = np.array([(0.06, 1.00), (0.17, 1.01), (0.25, 1.02), (0.33, 1.05), (0.40, 1.07), (0.47, 1.12),
+                               (0.54, 1.16), (0.61, 1.20), (0.71, 1.29), (0.82, 1.39), (0.94, 1.50), (1.07, 1.61),
+                               (1.15, 1.70), (1.27, 1.80), (1.38, 1.92), (1.47, 2.02), (1.59, 2.15), (1.68, 2.25),
+                               (1.75, 2.35), (1.85, 2.47), (1.96, 2.58), (2.04, 2.70), (2.13, 2.81), (2.24, 2.92),
+                               (2.32, 3.06), (2.41, 3.20), (2.48, 3.29)])
 
-def front_deviation(front, column_width, gravity):
-    """Largest |Z/L - Martin & Moyce| over their points inside the simulated time, and how many were compared.
 
-    ``front`` is a series [[t_s, Z_m], ...] of the leading edge's distance from the wall behind the column.
+def front_deviation(front, column_width, gravity, reference=MARTIN_MOYCE_1952):
+    """Largest |Z/L - reference| over the reference's points inside the simulated time, and how many were
+    compared. ``front`` is a series [[t_s, Z_m], ...] of the leading edge's distance from the wall behind the
+    column; ``reference`` rows are (T, Z/L) with T = t sqrt(2 g / L).
     """
     front = np.asarray(front, dtype=float)
     if len(front) < 2 or gravity <= 0.0:
         return None, 0
-    times = MARTIN_MOYCE_1952[:, 0] / math.sqrt(2.0 * gravity / column_width)
+    times = reference[:, 0] / math.sqrt(2.0 * gravity / column_width)
     inside = times <= front[-1, 0]
     if not inside.any():
         return None, 0
     simulated = np.interp(times[inside], front[:, 0], front[:, 1]) / column_width
-    return float(np.abs(simulated - MARTIN_MOYCE_1952[inside, 1]).max()), int(inside.sum())
+    return float(np.abs(simulated - reference[inside, 1]).max()), int(inside.sum())
 
 
 # Harkins & Brown's correction of Tate's law as fitted by Heertjes et al. (1971): F(x) = 1/(2 pi Psi), x = r/V^(1/3)

@@ -5,7 +5,7 @@ import h5py
 import numpy as np
 import pytest
 
-from tests.conftest import CASES
+from tests.conftest import CASES, droplab, summary_of
 
 def test_hydrostatic_2d_pressure_within_3_percent(run_case):
     process, summary, _ = run_case(CASES / "hydrostatic_2d.yaml")
@@ -65,13 +65,27 @@ def test_a_pressure_solve_that_does_not_converge_stops_the_run(run_case):
         assert f.attrs["status"] == "failed" and f["VTKHDF/Steps/Values"].shape[0] >= 1
 
 
+@pytest.fixture(scope="module")
+def dam_break_summary(tmp_path_factory):
+    """The shipped 2D dam break (l0 = 4 mm, T up to 2.5), run once for the tests that read its front."""
+    out = tmp_path_factory.mktemp("dam_break") / "dam_break_2d.h5"
+    process = droplab("run", CASES / "dam_break_2d.yaml", "-o", out, "--json")
+    assert process.returncode == 0, process.stderr
+    return summary_of(process)
+
+
 @pytest.mark.xfail(strict=True, reason="measured: the front leads Martin & Moyce by 0.37 Z/L at l0 = 4 mm "
                    "(docs/validation.md)")
-def test_dam_break_front_follows_martin_moyce(run_case):
-    process, summary, _ = run_case(CASES / "dam_break_2d.yaml")
-    assert process.returncode == 0
-    assert summary["metrics"]["martin_moyce_points"] == 10
-    assert summary["metrics"]["front_deviation_martin_moyce"] <= 0.15
+def test_dam_break_front_follows_martin_moyce(dam_break_summary):
+    assert dam_break_summary["metrics"]["martin_moyce_points"] == 10
+    assert dam_break_summary["metrics"]["front_deviation_martin_moyce"] <= 0.15
+
+
+def test_dam_break_front_follows_the_original_mps(dam_break_summary):
+    """The method cross-check: Koshizuka & Oka's own MPS on the same geometry (digitised curve, +-0.01 in
+    Z/L by rounding), within 0.1 Z/L at every one of its 27 points up to T = 2.5."""
+    assert dam_break_summary["metrics"]["koshizuka_oka_points"] == 27
+    assert dam_break_summary["metrics"]["front_deviation_koshizuka_oka"] <= 0.1
 
 
 def test_front_deviation_against_martin_moyce():
@@ -85,3 +99,8 @@ def test_front_deviation_against_martin_moyce():
     deviation, points = front_deviation(shifted, width, gravity)
     assert abs(deviation - 0.1) < 1e-12 and points == 10
     assert front_deviation(exact[:4], width, gravity)[1] == 4
+    from engine.observe.references import KOSHIZUKA_OKA_1996
+    method = np.column_stack([KOSHIZUKA_OKA_1996[:, 0] / math.sqrt(2 * gravity / width),
+                              KOSHIZUKA_OKA_1996[:, 1] * width])
+    assert front_deviation(method, width, gravity, KOSHIZUKA_OKA_1996) == (0.0, 27)
+    assert front_deviation(method, width, gravity)[0] > 0.3      # the original MPS misses the experiment too
