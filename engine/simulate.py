@@ -2,8 +2,8 @@
 
 One step, in the order of the semi-implicit MPS algorithm:
 
-1. predictor: viscosity (implicit or explicit), the body force and, in kinds with tension, the surface
-   forces give u*; r* = r + dt u*;
+1. predictor: viscosity (implicit or explicit) and the body force, then, in kinds with tension, the surface
+   forces (after the implicit viscous solve by default: ``numerics.surface_forces``) give u*; r* = r + dt u*;
 2. collisions of close pairs, number density n* and free-surface flags at r*;
 3. pressure Poisson equation with the mixed source, solved warm-started;
 4. corrector: u = u* - (dt/rho) grad P, r = r* + dt (u - u*).
@@ -294,19 +294,30 @@ class Simulation:
         return health
 
     def _forcing(self):
-        """Acceleration of every particle from the body force and, in scenes with tension, the surface forces."""
+        """Accelerations (body, surface) of every particle: the body force, and in scenes with tension the surface
+        forces (None without tension)."""
         p = self.particles
-        forcing = np.broadcast_to(self.body, p.position.shape)
-        if self.surface_forces is not None:
-            forcing = forcing + self.surface_forces.acceleration(self, self.neighbours)
-            self.timers.lap("tension")
-        return forcing
+        body = np.broadcast_to(self.body, p.position.shape)
+        if self.surface_forces is None:
+            return body, None
+        surface = self.surface_forces.acceleration(self, self.neighbours)
+        self.timers.lap("tension")
+        return body, surface
 
     def _predict(self, dt):
-        """u* from viscosity, the body force and the surface forces on fluid particles; returns CG iterations."""
+        """u* from viscosity, the body force and the surface forces on fluid particles; returns CG iterations.
+
+        With implicit viscosity, ``numerics.surface_forces`` says where the surface forces enter: "projection"
+        adds them after the viscous solve, so that they reach u* whole and the pressure projection that follows
+        balances them; "predictor" puts them into the viscous solve's right-hand side with the body force, which
+        spreads the surface layer's force over the viscous length sqrt(nu dt) into the bulk and onto no-slip
+        walls (docs/wettability.md, "Where the surface forces enter the step"). Explicit viscosity adds every
+        force at the old velocity, so there the two are the same.
+        """
         p, nl, visc = self.particles, self.neighbours, self.numerics.viscosity
         gap = 0.1 * self.l0
-        forcing = self._forcing()
+        body, surface = self._forcing()
+        forcing = body if surface is None else body + surface
         fluid = self.is_fluid
         if visc.method == "none":
             p.velocity[fluid] += dt * forcing[fluid]
@@ -319,10 +330,11 @@ class Simulation:
             p.velocity[fluid] += dt * (accel[fluid] + forcing[fluid])
             self.timers.lap("viscosity")
             return 0
+        after_solve = surface is not None and self.numerics.surface_forces == "projection"
         rows, indptr, indices, values, diag, rhs = assemble_viscous_system(
             p.position, p.velocity, nl.period, nl.start, nl.index, p.kind, FLUID, self.density, self.viscosity,
-            p.wall_normal, p.wall_depth, gap, self.re_visc, self.viscous_coefficient, np.ascontiguousarray(forcing),
-            dt)
+            p.wall_normal, p.wall_depth, gap, self.re_visc, self.viscous_coefficient,
+            np.ascontiguousarray(body if after_solve else forcing), dt)
         total = 0
         for axis in range(self.dimension):
             x = p.velocity[rows, axis].copy()
@@ -331,6 +343,8 @@ class Simulation:
             self._require_convergence("implicit viscosity", "viscosity", visc, iterations, residual)
             p.velocity[rows, axis] = x
             total += iterations
+        if after_solve:
+            p.velocity[fluid] += dt * surface[fluid]
         self.timers.lap("viscosity")
         return total
 

@@ -130,6 +130,12 @@ class Numerics(BaseModel):
     viscosity: Viscosity = Field(default_factory=Viscosity, description="Viscous term settings.")
     gradient: Literal["standard", "corrected"] = Field(
         "corrected", description="Pressure gradient: standard MPS or with the corrective matrix (PHYSICS 1.8e).")
+    surface_forces: Literal["projection", "predictor"] = Field(
+        "projection", description="Where tension and wettability forces enter a step with implicit viscosity: "
+        "after the viscous solve, so that only the pressure projection acts on them (projection, as in "
+        "balanced-force schemes), or in the viscous solve's right-hand side with the body force (predictor: "
+        "the viscous solve then spreads the surface layer's force into the bulk and onto the walls, and drops "
+        "depend strongly on the time step; docs/wettability.md).")
     free_surface: FreeSurface = Field(default_factory=FreeSurface, description="Free-surface detection.")
     collision: Collision = Field(default_factory=Collision, description="Collision settings.")
     radii: KernelRadii = Field(default_factory=KernelRadii, description="Kernel radii in units of l0.")

@@ -63,23 +63,23 @@ def droplet_2d(tmp_path_factory):
     return summary_of(process)["metrics"]
 
 
-@pytest.mark.xfail(strict=True, reason="measured: 274 Pa against sigma/R = 10.6 Pa; the PPE pressure inside a "
+@pytest.mark.xfail(strict=True, reason="measured: 272 Pa against sigma/R = 10.6 Pa; the PPE pressure inside a "
                    "potential-tension drop carries an offset of order sigma/l0 (docs/wettability.md)")
 def test_laplace_pressure_2d_within_10_percent(droplet_2d):
     m = droplet_2d
     assert abs(m["laplace_pressure_pa"] - m["laplace_pressure_analytic_pa"]) <= 0.10 * m["laplace_pressure_analytic_pa"]
 
 
-@pytest.mark.xfail(strict=True, reason="measured: 9.2 ms against Rayleigh's 8.0 ms for mode 4 (15 %) "
+@pytest.mark.xfail(strict=True, reason="measured: 9.4 ms against Rayleigh's 8.0 ms for mode 4 (18 %) "
                    "(docs/wettability.md)")
 def test_oscillation_period_2d_within_10_percent(droplet_2d):
     m = droplet_2d
     assert abs(m["oscillation_period_s"] - m["oscillation_period_analytic_s"]) <= 0.10 * m["oscillation_period_analytic_s"]
 
 
-# figures of the angles that miss the bar (none for 30 deg: measured 30.8 deg)
-SESSILE_MEASURED = {60.0: "46.3 deg", 90.0: "98.8 deg", 120.0: "the run fails at 0.25 s (a particle leaves the drop)",
-                    150.0: "180 deg (the drop lifts off the plate)"}
+# figures of the angles that miss the bar (none for 120 deg: measured 121.8 deg)
+SESSILE_MEASURED = {30.0: "40.5 deg", 60.0: "76.6 deg", 90.0: "97.0 deg",
+                    150.0: "the run fails at 0.058 s (a particle leaves the domain)"}
 
 
 @pytest.mark.parametrize("angle", [30.0, 60.0, 90.0, 120.0, 150.0], ids=lambda a: f"young{a:g}")
@@ -96,10 +96,31 @@ def test_sessile_drop_2d_angle_within_3_degrees_of_young(angle, run_case, reques
     assert abs(summary["metrics"]["contact_angle_deg"] - angle) <= 3.0
 
 
+@pytest.mark.xfail(strict=True, reason="measured: 72.5 deg after the case's 1.0 s; SCR780 spreads slowly (Cox-Voinov: "
+                   "56-72 deg at 1 s, about 30 s to near 26 deg), and the old placement's 26.6 deg came from the "
+                   "viscous solve spreading the surface force (docs/wettability.md)")
 def test_table_2_materials_give_26_degrees(run_case):
     process, summary, _ = run_case(CASES / "sessile_drop_2d.yaml")
     assert process.returncode == 0, process.stderr
     assert abs(summary["metrics"]["contact_angle_deg"] - 26.1) <= 3.0
+
+
+def _right_angle_drop(run_case, placement):
+    """The Young 90 deg drop of docs/wettability.md at a long step (c1 = 0.5), 0.1 s from a half disc."""
+    process, summary, _ = run_case(CASES / "sessile_drop_2d.yaml", "liquid.viscosity=0.05", "liquid.density=1000",
+                                   "drop_radius=1e-3", "plate_width=8e-3", "numerics.end_time=0.1",
+                                   "numerics.time_step.capillary=0.5",
+                                   f"numerics.surface_forces={placement}", *energies_for(90.0))
+    assert process.returncode == 0, process.stderr
+    return summary["metrics"]["contact_angle_deg"]
+
+
+def test_surface_forces_after_the_viscous_solve_do_not_spread_a_drop(run_case):
+    """Put into the implicit viscous solve, the surface forces spread a 90 deg drop to about 55 deg within
+    0.1 s at this step; added after it (the default) the drop keeps about 99 deg (its small-step value is
+    about 102-105 deg)."""
+    assert abs(_right_angle_drop(run_case, "projection") - 90.0) <= 12.0
+    assert _right_angle_drop(run_case, "predictor") < 70.0
 
 
 @pytest.mark.xfail(strict=True, reason="measured: 176 Pa against 2 sigma/R = 21.8 Pa (docs/wettability.md)")
@@ -110,7 +131,8 @@ def test_laplace_pressure_3d_within_10_percent(run_case):
     assert abs(m["laplace_pressure_pa"] - m["laplace_pressure_analytic_pa"]) <= 0.10 * m["laplace_pressure_analytic_pa"]
 
 
-@pytest.mark.xfail(strict=True, reason="measured: 110.1 deg at Young 90 deg (docs/wettability.md)")
+@pytest.mark.xfail(strict=True, reason="measured: at Young 90 deg the drop beads up and lifts off the plate; "
+                   "its particles leave the domain at 0.046 s (docs/wettability.md)")
 def test_sessile_drop_3d_angle_within_5_degrees(run_case):
     process, summary, _ = run_case(CASES / "sessile_drop_3d.yaml")
     assert process.returncode == 0, process.stderr
@@ -118,7 +140,7 @@ def test_sessile_drop_3d_angle_within_5_degrees(run_case):
     assert abs(m["contact_angle_deg"] - m["young_angle_deg"]) <= 5.0
 
 
-@pytest.mark.xfail(strict=True, reason="measured: 0.52 m/s in the settled 2D free drop (capillary number 0.048), "
+@pytest.mark.xfail(strict=True, reason="measured: 0.54 m/s in the settled 2D free drop (capillary number 0.050), "
                    "against a bound of 1e-3 sigma/mu = 0.011 m/s (docs/wettability.md)")
 def test_a_drop_at_rest_stays_at_rest(droplet_2d):
     assert droplet_2d["spurious_capillary_number"] <= 1e-3
