@@ -70,7 +70,7 @@ def plot(rows, path):
     left.axhline(0.15, color="k", ls="--", lw=0.8, label="bar 0.15")
     left.set(xscale="log", xlabel="wall time (s), 2 cores", ylabel="max |Z/L - reference|, T <= 2.5",
              title="Dam break: run time against front error")
-    left.legend()
+    left.legend(fontsize=7, loc="center right")
     rows = [r for r in rows if "variant" not in r]
     labels = [f"{r['dim']}D {r['l0'] * 1e3:g} mm" for r in rows]
     bottom = np.zeros(len(rows))

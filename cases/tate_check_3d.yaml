@@ -4,8 +4,9 @@
 # Harkins & Brown's fitted range (0.3-1.2; a drop in water, 1.9e-8 m^3, has x = 0.19) and keeps a run to a few
 # minutes on 2 cores. benchmarks/tate.py runs it at three tensions (all three energies scaled together, so
 # Young's angle stays 26 deg) against Tate's law with the Harkins-Brown correction, and with one setting
-# changed at a time (flow rate, viscosity, wetting, spacing, time step). The volume it gives is proportional
-# to the time step (docs/catheter.md, "Tate's law"): a measurement of the engine, not a converged answer.
+# changed at a time (flow rate, viscosity, wetting, spacing, time step). At this flow rate (capillary number
+# 1.5) the liquid leaves the bore as a thread, and the volume follows the time step (docs/catheter.md,
+# "Tate's law"): a measurement of the engine, not a converged answer.
 kind: catheter_injection
 description: Tate's-law check, SCR780 from the PTFE tube into an air-like ambient, one drop grown by injection.
 liquid: scr780

@@ -307,12 +307,9 @@ class Simulation:
     def _predict(self, dt):
         """u* from viscosity, the body force and the surface forces on fluid particles; returns CG iterations.
 
-        With implicit viscosity, ``numerics.surface_forces`` says where the surface forces enter: "projection"
-        adds them after the viscous solve, so that they reach u* whole and the pressure projection that follows
-        balances them; "predictor" puts them into the viscous solve's right-hand side with the body force, which
-        spreads the surface layer's force over the viscous length sqrt(nu dt) into the bulk and onto no-slip
-        walls (docs/wettability.md, "Where the surface forces enter the step"). Explicit viscosity adds every
-        force at the old velocity, so there the two are the same.
+        With implicit viscosity the surface forces are added after the solve ("projection", the default), so that
+        it does not spread them into the bulk and onto the walls, or into its right-hand side ("predictor";
+        ``numerics.surface_forces``, docs/wettability.md).
         """
         p, nl, visc = self.particles, self.neighbours, self.numerics.viscosity
         gap = 0.1 * self.l0

@@ -9,8 +9,8 @@ from engine.spec.fields import STRICT, quantity
 # tension potential). PHYSICS 1 for the first three; the viscous term uses the compact 2.1 l0 stencil, which
 # halves the near-wall error of the plane Poiseuille peak speed (1.2 % against 2.2 % at 3.1 l0,
 # docs/validation.md). The tension potential uses 4.0 l0 in 2D, wider than the paper's re^p = 3.1 l0
-# (eq. 15): measured with the surface forces in the viscous solve, it cut the spurious speeds two- to
-# fifteenfold (docs/wettability.md). 3D keeps 3.1 l0 until it is measured there.
+# (eq. 15): measured with the surface forces in the viscous solve, it cut the spurious speeds severalfold
+# (docs/wettability.md). 3D keeps 3.1 l0 until it is measured there.
 RADII = ("number_density", "gradient", "laplacian", "viscosity", "tension")
 DEFAULT_RADII = {2: (3.1, 2.1, 3.1, 2.1, 4.0), 3: (2.1, 2.1, 3.1, 2.1, 3.1)}
 

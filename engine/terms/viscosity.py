@@ -4,8 +4,9 @@ Implicit (backward Euler, default), one symmetric system per velocity component:
 
     (rho_i/dt) u*_i + a sum_j mu_ij w_ij (u*_i - u*_j) = (rho_i/dt) u^n_i + rho_i f_i,   a = 2d/(lambda n0)
 
-with the harmonic mean mu_ij = 2 mu_i mu_j / (mu_i + mu_j) between fluids (PHYSICS 2) and f_i the body
-and surface-force acceleration of each particle. Wall and dummy
+with the harmonic mean mu_ij = 2 mu_i mu_j / (mu_i + mu_j) between fluids (PHYSICS 2) and f_i the forcing
+acceleration passed in: the body force, plus the surface forces only with ``numerics.surface_forces =
+predictor``. Wall and dummy
 neighbours enter with the mirrored no-slip velocity of :mod:`engine.terms.walls`, which moves them
 to the diagonal and the right-hand side. Explicit (forward Euler) evaluates the same sum at u^n;
 it is stable only for dt below about l0^2/nu (PHYSICS 1.9), which the time-step policy enforces.

@@ -117,10 +117,10 @@ def _right_angle_drop(run_case, placement):
 
 def test_surface_forces_after_the_viscous_solve_do_not_spread_a_drop(run_case):
     """Put into the implicit viscous solve, the surface forces spread a 90 deg drop to about 55 deg within
-    0.1 s at this step; added after it (the default) the drop keeps about 99 deg (its small-step value is
-    about 102-105 deg)."""
-    assert abs(_right_angle_drop(run_case, "projection") - 90.0) <= 12.0
-    assert _right_angle_drop(run_case, "predictor") < 70.0
+    0.1 s at this step; added after it (the default) the drop keeps about 99 deg (102 deg at a tenth of the
+    step)."""
+    projection, predictor = _right_angle_drop(run_case, "projection"), _right_angle_drop(run_case, "predictor")
+    assert projection > 80.0 and projection - predictor > 25.0
 
 
 @pytest.mark.xfail(strict=True, reason="measured: 176 Pa against 2 sigma/R = 21.8 Pa (docs/wettability.md)")

@@ -82,15 +82,16 @@ def test_dam_break_front_follows_martin_moyce(dam_break_summary):
 
 
 def test_dam_break_front_follows_the_original_mps(dam_break_summary):
-    """The method cross-check: Koshizuka & Oka's own MPS on the same geometry (digitised curve, +-0.01 in
-    Z/L by rounding), within 0.1 Z/L at every one of its 27 points up to T = 2.5."""
+    """The method cross-check: Koshizuka & Oka's own MPS on the same geometry (digitised curve, rounded to
+    0.01 in Z/L), within 0.1 Z/L at every one of its 27 points up to T = 2.5."""
     assert dam_break_summary["metrics"]["koshizuka_oka_points"] == 27
     assert dam_break_summary["metrics"]["front_deviation_koshizuka_oka"] <= 0.1
 
 
-def test_front_deviation_against_martin_moyce():
-    """The reference comparison itself: their own points give zero, a uniform offset gives the offset."""
-    from engine.observe.references import MARTIN_MOYCE_1952, front_deviation
+def test_front_deviation_against_the_references():
+    """The reference comparison itself: a reference's own points give zero, a uniform offset gives the offset;
+    the digitised original-MPS curve rises in T and Z/L up to T = 2.5."""
+    from engine.observe.references import KOSHIZUKA_OKA_1996, MARTIN_MOYCE_1952, front_deviation
     width, gravity = 0.146, 9.81
     t = MARTIN_MOYCE_1952[:, 0] / math.sqrt(2 * gravity / width)
     exact = np.column_stack([t, MARTIN_MOYCE_1952[:, 1] * width])
@@ -99,7 +100,7 @@ def test_front_deviation_against_martin_moyce():
     deviation, points = front_deviation(shifted, width, gravity)
     assert abs(deviation - 0.1) < 1e-12 and points == 10
     assert front_deviation(exact[:4], width, gravity)[1] == 4
-    from engine.observe.references import KOSHIZUKA_OKA_1996
+    assert np.all(np.diff(KOSHIZUKA_OKA_1996, axis=0) > 0) and KOSHIZUKA_OKA_1996[-1, 0] <= 2.5
     method = np.column_stack([KOSHIZUKA_OKA_1996[:, 0] / math.sqrt(2 * gravity / width),
                               KOSHIZUKA_OKA_1996[:, 1] * width])
     assert front_deviation(method, width, gravity, KOSHIZUKA_OKA_1996) == (0.0, 27)
