@@ -44,6 +44,8 @@ def test_bad_input_exits_2_with_the_field_named(case, tmp_path):
 def test_bad_override_and_missing_file_exit_2(tmp_path):
     process = droplab("run", CASES / "hydrostatic_2d.yaml", "--set", "numerics.no_such_field=1")
     assert process.returncode == 2 and "numerics.no_such_field: unknown field" in process.stderr
+    process = droplab("run", CASES / "sessile_drop_2d.yaml", "--set", "numerics.surface_forces=after")
+    assert process.returncode == 2 and "numerics.surface_forces" in process.stderr and "'projection'" in process.stderr
     process = droplab("run", CASES / "nope.yaml")
     assert process.returncode == 2 and "no such file" in process.stderr and "Traceback" not in process.stderr
 
