@@ -196,14 +196,18 @@ def build_droplet(case):
 
 
 def build_sessile_drop(case):
-    """A half disc (hemisphere) of liquid on a plate whose surface is the plane z = 0."""
+    """A circular cap (a half disc or hemisphere at ``initial_angle`` = 90 deg) of liquid on a plate whose
+    surface is the plane z = 0."""
     n = case.numerics
-    d, l0, radius = n.dimension, n.l0, case.drop_radius
+    d, l0 = n.dimension, n.l0
     layers = wall_layers(n, True)
     half_plate = round(case.plate_width / (2 * l0)) * l0
+    radius = case.cap_radius(case.initial_angle)
+    centre = np.zeros(d)
+    centre[-1] = -radius * math.cos(math.radians(case.initial_angle))
     reach = np.ceil(radius / l0 + 1) * l0
-    sites = lattice_block(np.array([-reach] * (d - 1) + [0.0]), np.full(d, reach), l0)
-    drop = sites[(sites ** 2).sum(axis=1) <= radius ** 2]
+    sites = lattice_block(np.array([-reach] * (d - 1) + [0.0]), np.array([reach] * (d - 1) + [centre[-1] + reach]), l0)
+    drop = sites[((sites - centre) ** 2).sum(axis=1) <= radius ** 2]
     top = 4.0 * radius
     inner_lower = np.array([-half_plate] * (d - 1) + [0.0])
     inner_upper = np.array([half_plate] * (d - 1) + [top])

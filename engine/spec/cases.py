@@ -238,10 +238,15 @@ class DropletCase(DropCaseBase):
 
 
 class SessileDropCase(DropCaseBase):
-    """A drop set on a flat plate as a half disc (hemisphere in 3D), spreading or retracting until its
-    contact angle is the one the surface energies give (PHYSICS 4 and 6)."""
+    """A drop set on a flat plate as a circular cap (a half disc or hemisphere by default), spreading or
+    retracting until its contact angle is the one the surface energies give (PHYSICS 4 and 6)."""
     kind: Literal["sessile_drop"] = "sessile_drop"
     solid: Solid = Field(description="The plate.")
+    initial_angle: float = quantity(90.0, unit="deg", description="Angle of the circular cap the drop starts as, "
+                                    "holding the area (volume in 3D) of the half disc of drop_radius: 90 is a half "
+                                    "disc. Geometry only, never seen by the wettability model; a start below the "
+                                    "expected angle lets the drop recede to it, a start above lets it advance",
+                                    ge=10.0, le=150.0)
     solid_liquid_energy: float = quantity(unit="N/m", description="Interfacial energy gamma^sl between plate and "
                                           "liquid", ge=0.0, le=1.0)
     wettability: Wettability = Field(default_factory=Wettability, description="Wettability model.")
@@ -259,15 +264,18 @@ class SessileDropCase(DropCaseBase):
         drop = (math.pi / 2 if d == 2 else 2.0 * math.pi / 3.0) * (self.drop_radius / l0) ** d
         return int(drop + (self.plate_width / l0) ** (d - 1) * layers)
 
-    def spread_half_width(self, angle_deg) -> float:
-        """Half the base of the equilibrium cap at ``angle_deg`` holding the drop's initial area or volume (m)."""
+    def cap_radius(self, angle_deg) -> float:
+        """Radius of the circular cap (spherical in 3D) at ``angle_deg`` holding the drop's area or volume (m)."""
         theta = math.radians(max(angle_deg, 5.0))
         if self.numerics.dimension == 2:
-            radius = self.drop_radius * math.sqrt(math.pi / 2.0 / (theta - math.sin(theta) * math.cos(theta)))
-        else:
-            cap = (2.0 + math.cos(theta)) * (1.0 - math.cos(theta)) ** 2
-            radius = self.drop_radius * (2.0 / cap) ** (1.0 / 3.0)
-        return radius * math.sin(theta) if theta < math.pi / 2 else radius
+            return self.drop_radius * math.sqrt(math.pi / 2.0 / (theta - math.sin(theta) * math.cos(theta)))
+        cap = (2.0 + math.cos(theta)) * (1.0 - math.cos(theta)) ** 2
+        return self.drop_radius * (2.0 / cap) ** (1.0 / 3.0)
+
+    def spread_half_width(self, angle_deg) -> float:
+        """Half the base (or the widest half-width above 90 deg) of the cap at ``angle_deg`` (m)."""
+        radius = self.cap_radius(angle_deg)
+        return radius * math.sin(math.radians(max(angle_deg, 5.0))) if angle_deg < 90.0 else radius
 
     @model_validator(mode="after")
     def _physical_energies(self):
@@ -280,7 +288,7 @@ class SessileDropCase(DropCaseBase):
             raise ValueError("sessile_drop with an ambient in particles is not supported yet: leave ambient out "
                              "(the energies are tensions against the ambient)")
         angle = self.young_angle_deg() if self.wettability.model != "contact_angle" else self.wettability.contact_angle
-        angle = max(angle, 5.0)      # flatter caps (and complete wetting) are sized as a 5 deg cap
+        angle = min(max(angle, 5.0), self.initial_angle)  # flatter caps (and complete wetting) are sized at 5 deg
         needed = 2.0 * (self.spread_half_width(angle) + self.numerics.largest_radius(True))
         if self.plate_width < needed:
             raise ValueError(f"plate_width = {self.plate_width:g} m is too narrow: a cap at {angle:.1f} deg spreads "

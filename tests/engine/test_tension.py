@@ -5,10 +5,14 @@ import numpy as np
 import pytest
 
 from engine.kernels.neighbours import NeighbourList
+from engine.particles import FLUID
+from engine.scene import build_scene
+from engine.spec import load_case
 from engine.observe.drops import cap_angle_deg, crossing_period, fit_circle, oscillation_period_analytic
 from engine.spec.cases import young_angle_deg
 from engine.terms.interfacial_tension import coefficient, potential, potential_acceleration, split_sum
 from engine.terms.wettability import flat_surface_sums, heaviside, wall_coefficients
+from tests.conftest import CASES
 
 L0 = 1.0e-4
 
@@ -117,3 +121,17 @@ def test_rayleigh_and_lamb_periods_of_physics_6():
     # nu = 1e-6, R = 1 mm, rho = 1000, sigma = 0.0108: T = 24.7 ms (2D) and 21.4 ms (3D), mode 2
     assert oscillation_period_analytic(2, 2, 0.0108, 1e-3, 1000.0) == pytest.approx(24.7e-3, rel=2e-3)
     assert oscillation_period_analytic(2, 3, 0.0108, 1e-3, 1000.0) == pytest.approx(21.4e-3, rel=2e-3)
+
+
+@pytest.mark.parametrize("angle", [40.0, 90.0, 130.0])
+def test_sessile_drop_starts_as_a_cap_of_the_initial_angle_and_the_half_discs_area(angle):
+    case = load_case(CASES / "sessile_drop_2d.yaml", [f"initial_angle={angle}", "drop_radius=2e-3"])
+    scene = build_scene(case)
+    l0 = case.numerics.l0
+    drop = scene.particles.position[scene.particles.kind == FLUID]
+    half_disc = math.pi / 2 * (case.drop_radius / l0) ** 2
+    assert len(drop) == pytest.approx(half_disc, rel=0.03)
+    radius = case.cap_radius(angle)
+    centre = np.array([0.0, -radius * math.cos(math.radians(angle))])
+    rim = drop[np.sqrt(((drop - centre) ** 2).sum(axis=1)) > radius - l0]      # the outer layer of the cap
+    assert cap_angle_deg(rim, l0) == pytest.approx(angle, abs=3.0)
