@@ -104,7 +104,7 @@ def main():
             result["angles"][name] = rows
         for angle in ([] if args.only else [90.0] if args.quick else [30.0, 90.0]):
             rows = []
-            for l0 in ([1.0e-4] if args.quick else [1.4e-4, 1.0e-4, 0.7e-4]):
+            for l0 in ([1.0e-4] if args.quick else [1.25e-4, 1.0e-4, 0.7e-4]):
                 row = {"l0": l0, **measure(case_for(angle, MODELS["adhesion (Tier 1)"], l0, end_time), workdir)}
                 print(f"resolution l0 = {l0:g}: Young {angle:g}, emergent {row['contact_angle_deg']} "
                       f"({row['wall_time_s']:.1f} s)", flush=True)

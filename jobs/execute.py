@@ -5,14 +5,13 @@ or a bug all end the job ``failed`` with the reason, and the log and the result 
 A cancel ends it ``cancelled`` within one output interval (the check is on every step); a shutdown of the
 service puts it back in the queue, and the next run resumes from the checkpoint in its result file.
 """
-import math
 import os
 import socket
 import threading
 import time
 import traceback
 
-from engine.io import checkpoint
+from engine.io import checkpoint, json_ready
 from engine.simulate import Observer
 from engine.spec import SpecError
 from engine.spec.loading import validate_case
@@ -50,7 +49,7 @@ class JobReporter(Observer):
             self.report(sim)
 
     def on_event(self, sim, event):
-        self.store.add_event(self.job_id, _plain(event))
+        self.store.add_event(self.job_id, json_ready(event))
         self.drops += event["kind"] == "detachment"
         self.report(sim)
 
@@ -150,15 +149,3 @@ def _run(store, job, log, shutdown):
     return state
 
 
-def _plain(event) -> dict:
-    """An engine event as JSON-ready numbers and lists (a figure that could not be measured, NaN, is None)."""
-    out = {}
-    for name, value in event.items():
-        if hasattr(value, "tolist"):
-            value = value.tolist()
-        elif isinstance(value, bytes):
-            value = value.decode()
-        if isinstance(value, float) and not math.isfinite(value):
-            value = None
-        out[name] = value
-    return out

@@ -6,12 +6,12 @@ Exit codes: 0 completed, 1 the simulation failed (reason printed, last good fram
 """
 import argparse
 import json
-import math
 import signal
 import sys
 import time
 from pathlib import Path
 
+from engine.io import json_ready
 from engine.spec import CaseSpec, SpecError, load_case
 from jobs.progress import ProgressBar
 
@@ -37,20 +37,9 @@ def _default_output(case):
     return Path("results") / f"{case.name or case.kind}-{stamp}.h5"
 
 
-def _strict_json(value):
-    """The summary as strict JSON: a figure that could not be measured (NaN) becomes null, as in the API."""
-    if isinstance(value, float):
-        return value if math.isfinite(value) else None
-    if isinstance(value, dict):
-        return {key: _strict_json(item) for key, item in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_strict_json(item) for item in value]
-    return value
-
-
 def _print_summary(summary, as_json, stream=sys.stdout):
     if as_json:
-        stream.write(json.dumps(_strict_json(summary), allow_nan=False) + "\n")
+        stream.write(json.dumps(json_ready(summary), allow_nan=False) + "\n")
         return
     stream.write(f"case {summary['case']} ({summary['kind']}, {summary['dim']}D): {summary['status']}"
                  f"{' - ' + summary['reason'] if summary.get('reason') else ''}\n")

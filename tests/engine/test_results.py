@@ -1,4 +1,5 @@
 """Result files: contents, SWMR following from another process, and VTK (ParaView) reading."""
+import json
 import subprocess
 import sys
 import textwrap
@@ -7,6 +8,7 @@ import h5py
 import numpy as np
 import pytest
 
+from engine.io import json_ready
 from engine.io.results import ResultFile
 from tests.conftest import CASES
 
@@ -100,3 +102,12 @@ def test_a_reader_in_another_process_follows_a_file_being_written(tmp_path):
     assert 3 <= frames_seen < 21 and particles > 0   # it read the file before the writer's last frame
     with h5py.File(path, "r") as f:
         assert f.attrs["status"] == "completed"
+
+
+def test_figures_become_strict_json():
+    value = {"volume_m3": np.float32(2.5), "centroid": np.array([0.0, np.nan]), "kind": b"detachment",
+             "drops": [{"time_s": float("inf")}], "steps": np.int64(3)}
+    out = json_ready(value)
+    assert out == {"volume_m3": 2.5, "centroid": [0.0, None], "kind": "detachment", "drops": [{"time_s": None}],
+                   "steps": 3}
+    assert json.loads(json.dumps(out, allow_nan=False)) == out
