@@ -11,7 +11,7 @@ import threading
 import time
 import traceback
 
-from engine.io import checkpoint, json_ready
+from engine.io import checkpoint
 from engine.simulate import Observer
 from engine.spec import SpecError
 from engine.spec.loading import validate_case
@@ -49,7 +49,7 @@ class JobReporter(Observer):
             self.report(sim)
 
     def on_event(self, sim, event):
-        self.store.add_event(self.job_id, json_ready(event))
+        self.store.add_event(self.job_id, event)
         self.drops += event["kind"] == "detachment"
         self.report(sim)
 

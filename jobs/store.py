@@ -14,6 +14,8 @@ import time
 import uuid
 from pathlib import Path
 
+from engine.io import json_ready
+
 STATES = ("queued", "running", "succeeded", "failed", "cancelled")
 FINAL_STATES = ("succeeded", "failed", "cancelled")
 
@@ -171,9 +173,11 @@ class JobStore:
         return row is None or bool(row[0])
 
     def add_event(self, job_id, event: dict):
+        """Append an engine event, stored as strict JSON (numpy values as numbers, NaN as null)."""
+        stored = json.dumps(json_ready(event), allow_nan=False)
         with self._connect(transaction=True) as db:
             db.execute("INSERT INTO events (job_id, seq, event) VALUES (?, (SELECT COALESCE(MAX(seq), -1) + 1 "
-                       "FROM events WHERE job_id = ?), ?)", (job_id, job_id, json.dumps(event)))
+                       "FROM events WHERE job_id = ?), ?)", (job_id, job_id, stored))
             if event.get("kind") == "detachment":
                 db.execute("UPDATE jobs SET drops = drops + 1 WHERE id = ?", (job_id,))
 
@@ -193,17 +197,19 @@ class JobStore:
 
     def finish(self, job_id, state, reason="", summary=None, worker=None):
         """Give a running job its final state (or ``queued`` to run it again); False if it was not running
-        (or, with ``worker``, not running on that worker)."""
+        (or, with ``worker``, not running on that worker). The summary is stored as strict JSON: a figure that
+        could not be measured (NaN) becomes null, so the API can always serve it."""
         assert state in STATES
         now = time.time()
         final = state in FINAL_STATES
+        stored = None if summary is None else json.dumps(json_ready(summary), allow_nan=False)
         with self._connect() as db:
             cursor = db.execute(
                 "UPDATE jobs SET state = ?, reason = ?, summary = COALESCE(?, summary), updated = ?, "
                 "finished = CASE WHEN ? THEN ? ELSE NULL END, worker = CASE WHEN ? THEN worker ELSE NULL END, "
                 "progress = CASE WHEN ? = 'succeeded' THEN 1.0 ELSE progress END "
                 "WHERE id = ? AND state = 'running' AND (? IS NULL OR worker = ?)",
-                (state, reason, None if summary is None else json.dumps(summary), now, final, now, final, state,
+                (state, reason, stored, now, final, now, final, state,
                  job_id, worker, worker))
         return cursor.rowcount == 1
 

@@ -10,7 +10,8 @@ of the fitted surface particles from their circle, every 0.1 s, and at the end t
 height of the first liquid layer above the wall layer. The second draws the drop at six times. The third
 follows a free 2D drop (cases/droplet_2d.yaml at l0 = 0.1 mm, mu = 0.05 Pa s) from a 2:1 ellipse: its aspect
 ratio and rigid rotation every 0.02 s.
-The figures of docs/wettability.md, "Young's angle from both sides", come from this script.
+The drop figures of docs/wettability.md, "Young's angle from both sides", come from this script (the lattice
+moduli and tensions from lattice_moduli.py).
 """
 import json
 import sys
@@ -26,13 +27,13 @@ sys.path.insert(0, str(ROOT / "benchmarks"))
 from contact_angle import MODELS, case_for  # noqa: E402
 from engine.observe.drops import cap_angle_deg, fit_circle, height_angle_deg  # noqa: E402
 from engine.scene import build_scene  # noqa: E402
-from engine.simulate import Simulation  # noqa: E402
+from engine.simulate import Simulation, SimulationFailed  # noqa: E402
 from engine.spec import load_case, validate_case  # noqa: E402
 from engine.spec.loading import apply_overrides  # noqa: E402
 from engine.terms.interfacial_tension import potential, split_sum  # noqa: E402
 
 END_TIME = 0.8
-PAIRS = [(30, 90), (30, 15), (60, 90), (60, 35), (90, 120), (90, 60), (120, 90), (120, 150)]
+PAIRS = [(30, 90), (30, 20), (60, 90), (60, 35), (90, 120), (90, 60), (120, 90), (120, 150)]
 
 
 def simulation(young, start, overrides):
@@ -60,8 +61,8 @@ def shape(sim):
 
 
 def wall_contact(sim):
-    """Under the middle 60 % of the base: the sum of phi over liquid-wall pairs per lattice column over
-    S_wall, and the mean height of the first liquid layer above the wall layer (l0)."""
+    """Under the middle 60 % of the base: the sum of phi over liquid-wall pairs per liquid column (one per
+    particle of the first layer) over S_wall, and the mean height of the first layer above the wall layer (l0)."""
     p, l0 = sim.particles, sim.l0
     re = sim.case.numerics.radius("tension") / l0
     liquid = p.position[sim.is_fluid & (p.phase == 0)]
@@ -71,19 +72,22 @@ def wall_contact(sim):
     middle = liquid[(liquid[:, 0] > lo) & (liquid[:, 0] < hi)]
     total = sum(potential(np.sqrt(((wall - x) ** 2).sum(axis=1)) / l0, re).sum() for x in middle)
     first_layer = middle[middle[:, -1] < l0, -1]
-    return total / ((hi - lo) / l0) / split_sum(2, re), first_layer.mean() / l0 + 0.5
+    return total / len(first_layer) / split_sum(2, re), first_layer.mean() / l0 + 0.5
 
 
 def bracket(overrides):
     for young, start in PAIRS:
         sim, started, history = simulation(young, start, overrides), time.perf_counter(), []
-        for k in range(1, 9):
-            run_to(sim, k * END_TIME / 8)
-            history.append([round(sim.t, 3), *(round(v, 2) for v in shape(sim))])
-        wall_sum, gap = wall_contact(sim)
-        print(json.dumps({"young_deg": young, "initial_angle_deg": start, "wall_sum_over_s_wall": round(wall_sum, 3),
-                          "first_layer_height_l0": round(gap, 3), "t_circle_height_residual": history,
-                          "wall_time_s": round(time.perf_counter() - started)}), flush=True)
+        row = {"young_deg": young, "initial_angle_deg": start, "t_circle_height_residual": history}
+        try:
+            for k in range(1, 9):
+                run_to(sim, k * END_TIME / 8)
+                history.append([round(sim.t, 3), *(round(v, 2) for v in shape(sim))])
+            wall_sum, gap = wall_contact(sim)
+            row.update(status="completed", wall_sum_over_s_wall=round(wall_sum, 3), first_layer_height_l0=round(gap, 3))
+        except SimulationFailed as failure:
+            row.update(status=f"failed: {failure}")
+        print(json.dumps({**row, "wall_time_s": round(time.perf_counter() - started)}), flush=True)
 
 
 def draw(young, start, out, overrides):

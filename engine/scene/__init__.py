@@ -205,10 +205,11 @@ def build_sessile_drop(case):
     radius = case.cap_radius(case.initial_angle)
     centre = np.zeros(d)
     centre[-1] = -radius * math.cos(math.radians(case.initial_angle))
-    reach = np.ceil(radius / l0 + 1) * l0
-    sites = lattice_block(np.array([-reach] * (d - 1) + [0.0]), np.array([reach] * (d - 1) + [centre[-1] + reach]), l0)
+    across = np.ceil(case.spread_half_width(case.initial_angle) / l0 + 1) * l0
+    height = np.ceil(case.cap_height(case.initial_angle) / l0 + 1) * l0
+    sites = lattice_block(np.array([-across] * (d - 1) + [0.0]), np.array([across] * (d - 1) + [height]), l0)
     drop = sites[((sites - centre) ** 2).sum(axis=1) <= radius ** 2]
-    top = 4.0 * radius
+    top = 4.0 * case.drop_radius
     inner_lower = np.array([-half_plate] * (d - 1) + [0.0])
     inner_upper = np.array([half_plate] * (d - 1) + [top])
     bottom_only = np.array([False] * (d - 1) + [True])

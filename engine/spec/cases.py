@@ -243,9 +243,10 @@ class SessileDropCase(DropCaseBase):
     kind: Literal["sessile_drop"] = "sessile_drop"
     solid: Solid = Field(description="The plate.")
     initial_angle: float = quantity(90.0, unit="deg", description="Angle of the circular cap the drop starts as, "
-                                    "holding the area (volume in 3D) of the half disc of drop_radius: 90 is a half "
-                                    "disc. Geometry only, never seen by the wettability model; a start below the "
-                                    "expected angle lets the drop recede to it, a start above lets it advance",
+                                    "holding the area of the half disc (the volume of the hemisphere in 3D) of "
+                                    "drop_radius: 90 is the half disc. Geometry only, never seen by the wettability "
+                                    "model; a start below the expected angle lets the drop recede to it, a start "
+                                    "above lets it advance. The cap must be at least one tension kernel radius high",
                                     ge=10.0, le=150.0)
     solid_liquid_energy: float = quantity(unit="N/m", description="Interfacial energy gamma^sl between plate and "
                                           "liquid", ge=0.0, le=1.0)
@@ -272,6 +273,10 @@ class SessileDropCase(DropCaseBase):
         cap = (2.0 + math.cos(theta)) * (1.0 - math.cos(theta)) ** 2
         return self.drop_radius * (2.0 / cap) ** (1.0 / 3.0)
 
+    def cap_height(self, angle_deg) -> float:
+        """Height of the cap at ``angle_deg`` (m)."""
+        return self.cap_radius(angle_deg) * (1.0 - math.cos(math.radians(max(angle_deg, 5.0))))
+
     def spread_half_width(self, angle_deg) -> float:
         """Half the base (or the widest half-width above 90 deg) of the cap at ``angle_deg`` (m)."""
         radius = self.cap_radius(angle_deg)
@@ -288,11 +293,18 @@ class SessileDropCase(DropCaseBase):
             raise ValueError("sessile_drop with an ambient in particles is not supported yet: leave ambient out "
                              "(the energies are tensions against the ambient)")
         angle = self.young_angle_deg() if self.wettability.model != "contact_angle" else self.wettability.contact_angle
-        angle = min(max(angle, 5.0), self.initial_angle)  # flatter caps (and complete wetting) are sized at 5 deg
-        needed = 2.0 * (self.spread_half_width(angle) + self.numerics.largest_radius(True))
+        reach = self.numerics.largest_radius(True)
+        if self.cap_height(self.initial_angle) < reach:
+            raise ValueError(f"initial_angle = {self.initial_angle:g} deg starts the drop as a film "
+                             f"{self.cap_height(self.initial_angle):.3g} m high, thinner than the tension kernel "
+                             f"radius {reach:.3g} m: raise initial_angle or drop_radius, or refine l0")
+        # the plate holds the wider of the starting cap and the equilibrium one (flatter ones sized at 5 deg)
+        angle = min(max(angle, 5.0), self.initial_angle)
+        needed = 2.0 * (self.spread_half_width(angle) + reach)
         if self.plate_width < needed:
-            raise ValueError(f"plate_width = {self.plate_width:g} m is too narrow: a cap at {angle:.1f} deg spreads "
-                             f"to {2 * self.spread_half_width(angle):.3g} m, so the plate must be >= {needed:.3g} m")
+            raise ValueError(f"plate_width = {self.plate_width:g} m is too narrow: a cap at {angle:.1f} deg (where the "
+                             f"drop starts or settles) is {2 * self.spread_half_width(angle):.3g} m wide, so the plate "
+                             f"must be >= {needed:.3g} m")
         return self
 
 

@@ -81,8 +81,10 @@ def test_json_case_files_read_like_yaml(tmp_path):
     assert "not valid JSON" in lines_for(path)[0]
 
 
-def test_initial_cap_angle_is_bounded_and_needs_a_wide_enough_plate():
+def test_initial_cap_angle_is_bounded_and_needs_a_thick_enough_cap_and_a_wide_enough_plate():
     (line,) = lines_for(CASES / "sessile_drop_2d.yaml", "initial_angle=5")
     assert line.startswith("initial_angle:") and "unit deg" in line and ">= 10" in line
     (line,) = lines_for(CASES / "sessile_drop_2d.yaml", "initial_angle=12")
     assert "plate_width" in line and "12.0 deg" in line
+    (line,) = lines_for(CASES / "sessile_drop_2d.yaml", "initial_angle=10", "drop_radius=1e-3")
+    assert "initial_angle = 10 deg" in line and "thinner than the tension kernel radius" in line

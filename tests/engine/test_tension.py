@@ -5,10 +5,10 @@ import numpy as np
 import pytest
 
 from engine.kernels.neighbours import NeighbourList
+from engine.observe.drops import cap_angle_deg, crossing_period, fit_circle, oscillation_period_analytic
 from engine.particles import FLUID
 from engine.scene import build_scene
 from engine.spec import load_case
-from engine.observe.drops import cap_angle_deg, crossing_period, fit_circle, oscillation_period_analytic
 from engine.spec.cases import young_angle_deg
 from engine.terms.interfacial_tension import coefficient, potential, potential_acceleration, split_sum
 from engine.terms.wettability import flat_surface_sums, heaviside, wall_coefficients
@@ -123,15 +123,20 @@ def test_rayleigh_and_lamb_periods_of_physics_6():
     assert oscillation_period_analytic(2, 3, 0.0108, 1e-3, 1000.0) == pytest.approx(21.4e-3, rel=2e-3)
 
 
-@pytest.mark.parametrize("angle", [40.0, 90.0, 130.0])
-def test_sessile_drop_starts_as_a_cap_of_the_initial_angle_and_the_half_discs_area(angle):
-    case = load_case(CASES / "sessile_drop_2d.yaml", [f"initial_angle={angle}", "drop_radius=2e-3"])
+@pytest.mark.parametrize("dim, angle", [(2, 40.0), (2, 90.0), (2, 130.0), (3, 130.0)])
+def test_sessile_drop_starts_as_a_cap_of_the_initial_angle_and_the_half_discs_area(dim, angle):
+    case = load_case(CASES / f"sessile_drop_{dim}d.yaml", [f"initial_angle={angle}", "drop_radius=2e-3",
+                                                           "plate_width=1.2e-2"])
     scene = build_scene(case)
     l0 = case.numerics.l0
     drop = scene.particles.position[scene.particles.kind == FLUID]
-    half_disc = math.pi / 2 * (case.drop_radius / l0) ** 2
+    half_disc = (math.pi / 2 if dim == 2 else 2 * math.pi / 3) * (case.drop_radius / l0) ** dim
     assert len(drop) == pytest.approx(half_disc, rel=0.03)
     radius = case.cap_radius(angle)
-    centre = np.array([0.0, -radius * math.cos(math.radians(angle))])
+    centre = np.zeros(dim)
+    centre[-1] = -radius * math.cos(math.radians(angle))
+    if dim == 3:
+        drop = drop[np.abs(drop[:, 1]) < 0.5 * l0 + 1e-12][:, [0, 2]]      # the section through the axis
+        centre = centre[[0, 2]]
     rim = drop[np.sqrt(((drop - centre) ** 2).sum(axis=1)) > radius - l0]      # the outer layer of the cap
     assert cap_angle_deg(rim, l0) == pytest.approx(angle, abs=3.0)
