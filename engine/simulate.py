@@ -314,7 +314,9 @@ class Simulation:
         p, nl, visc = self.particles, self.neighbours, self.numerics.viscosity
         gap = 0.1 * self.l0
         body, surface = self._forcing()
-        forcing = body if surface is None else body + surface
+        after_solve = (surface is not None and visc.method == "implicit"
+                       and self.numerics.surface_forces == "projection")
+        forcing = body if surface is None or after_solve else body + surface
         fluid = self.is_fluid
         if visc.method == "none":
             p.velocity[fluid] += dt * forcing[fluid]
@@ -327,11 +329,10 @@ class Simulation:
             p.velocity[fluid] += dt * (accel[fluid] + forcing[fluid])
             self.timers.lap("viscosity")
             return 0
-        after_solve = surface is not None and self.numerics.surface_forces == "projection"
         rows, indptr, indices, values, diag, rhs = assemble_viscous_system(
             p.position, p.velocity, nl.period, nl.start, nl.index, p.kind, FLUID, self.density, self.viscosity,
-            p.wall_normal, p.wall_depth, gap, self.re_visc, self.viscous_coefficient,
-            np.ascontiguousarray(body if after_solve else forcing), dt)
+            p.wall_normal, p.wall_depth, gap, self.re_visc, self.viscous_coefficient, np.ascontiguousarray(forcing),
+            dt)
         total = 0
         for axis in range(self.dimension):
             x = p.velocity[rows, axis].copy()

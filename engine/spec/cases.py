@@ -293,10 +293,10 @@ class SessileDropCase(DropCaseBase):
             raise ValueError("sessile_drop with an ambient in particles is not supported yet: leave ambient out "
                              "(the energies are tensions against the ambient)")
         angle = self.young_angle_deg() if self.wettability.model != "contact_angle" else self.wettability.contact_angle
-        reach = self.numerics.largest_radius(True)
-        if self.cap_height(self.initial_angle) < reach:
+        reach, start_height = self.numerics.largest_radius(True), self.cap_height(self.initial_angle)
+        if start_height < reach:
             raise ValueError(f"initial_angle = {self.initial_angle:g} deg starts the drop as a film "
-                             f"{self.cap_height(self.initial_angle):.3g} m high, thinner than the tension kernel "
+                             f"{start_height:.3g} m high, thinner than the tension kernel "
                              f"radius {reach:.3g} m: raise initial_angle or drop_radius, or refine l0")
         # the plate holds the wider of the starting cap and the equilibrium one (flatter ones sized at 5 deg)
         angle = min(max(angle, 5.0), self.initial_angle)
