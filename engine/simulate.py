@@ -121,21 +121,26 @@ class Simulation:
         self._good = None
 
     # ---- time step -------------------------------------------------------------------------
+    def step_limits(self) -> dict:
+        """The adaptive policy's limits on the next step (s), by name (PHYSICS 1.9-1.10)."""
+        policy = self.numerics.time_step
+        limits = {"max": policy.max}
+        if self.max_speed > 0.0:
+            limits["courant"] = policy.cfl * self.l0 / self.max_speed
+        if self.max_acceleration > 0.0:
+            limits["acceleration"] = policy.acceleration * math.sqrt(self.l0 / self.max_acceleration)
+        if self.numerics.viscosity.method == "explicit":
+            limits["viscous"] = policy.viscous * self.l0 ** 2 / self.nu_max
+        if self.surface_forces is not None:
+            limits["capillary"] = self.surface_forces.capillary_dt(policy.capillary, policy.viscous_capillary)
+        return limits
+
     def stable_dt(self):
         """The next step from the time-step policy (PHYSICS 1.9)."""
         policy = self.numerics.time_step
         if policy.policy == "fixed":
             return policy.dt
-        limits = [policy.max]
-        if self.max_speed > 0.0:
-            limits.append(policy.cfl * self.l0 / self.max_speed)
-        if self.max_acceleration > 0.0:
-            limits.append(policy.acceleration * math.sqrt(self.l0 / self.max_acceleration))
-        if self.numerics.viscosity.method == "explicit":
-            limits.append(policy.viscous * self.l0 ** 2 / self.nu_max)
-        if self.surface_forces is not None:
-            limits.append(self.surface_forces.capillary_dt(policy.capillary, policy.viscous_capillary))
-        dt = min(limits)
+        dt = min(self.step_limits().values())
         if self.dt_previous is None:
             if self.surface_forces is not None:     # no viscous relief before the flow has started
                 dt = min(dt, self.surface_forces.capillary_dt(policy.capillary, 0.0))

@@ -166,6 +166,16 @@ def test_capillary_factors_set_the_time_step():
     assert _droplet("numerics.time_step.viscous_capillary=10").stable_dt() == pytest.approx(_droplet().stable_dt())
 
 
+def test_the_step_is_the_smallest_named_limit():
+    sim = _droplet()
+    sim.dt_previous = 1.0
+    limits = sim.step_limits()
+    assert set(limits) == {"max", "capillary"}       # at rest, zero gravity: no Courant or acceleration limit
+    assert sim.stable_dt() == min(limits.values()) == limits["capillary"]
+    sim.max_speed = 1e3                              # a fast particle: the Courant limit takes over
+    assert sim.stable_dt() == sim.step_limits()["courant"] < limits["capillary"]
+
+
 def test_tension_radius_and_disorder_change_the_scene():
     wide, paper = _droplet(), _droplet("numerics.radii.tension=3.1")
     assert wide.surface_forces.re == pytest.approx(4.0e-4) and paper.surface_forces.re == pytest.approx(3.1e-4)
