@@ -5,7 +5,8 @@ One step, in the order of the semi-implicit MPS algorithm:
 1. predictor: viscosity (implicit or explicit) and the body force, then, in kinds with tension, the surface
    forces (after the implicit viscous solve by default: ``numerics.surface_forces``) give u*; r* = r + dt u*;
 2. collisions of close pairs, number density n* and free-surface flags at r*;
-3. pressure Poisson equation with the mixed source, solved warm-started;
+3. pressure Poisson equation with the mixed source, solved warm-started; the free surface holds P = 0, or the
+   Young-Laplace jump with the surface-pressure tension model;
 4. corrector: u = u* - (dt/rho) grad P, r = r* + dt (u - u*).
 
 Observers are told of the start, of every step (with its health), of every output frame and of
@@ -28,6 +29,7 @@ from engine.terms.collision import collide
 from engine.terms.free_surface import detect_free_surface
 from engine.terms.number_density import density_error, number_density
 from engine.terms.pressure import assemble_pressure_system, gather_guess, number_unknowns, scatter_pressure
+from engine.terms.shifting import Shifting
 from engine.terms.surface_forces import SurfaceForces
 from engine.terms.viscosity import assemble_viscous_system, explicit_viscous_acceleration
 
@@ -96,7 +98,10 @@ class Simulation:
         self.nu_max = float((scene.material_viscosity / scene.material_density).max())
         self.body = scene.body_acceleration
         self.surface_forces = SurfaceForces(case, scene) if case.has_tension else None
+        self.surface_pressure = self.surface_forces is not None and self.surface_forces.surface_pressure
+        self.clamp_negative = (numerics.pressure.negative or ("keep" if self.surface_pressure else "clamp")) == "clamp"
         self.inflow = scene.inflow
+        self.shifting = Shifting(numerics) if numerics.shifting.method != "none" else None
         tube = scene.tube
         # A wall thinner than the kernel (the catheter) has liquid on one side and nothing, or other liquid, on
         # the other: its particles (``thin_wall``) are never a free surface and their density source is only
@@ -173,7 +178,7 @@ class Simulation:
         self.timers.lap("neighbours")
         self._good = (p.position.copy(), p.velocity.copy(), p.pressure.copy(), self.t, self.steps)
 
-    PER_PARTICLE = ("density", "viscosity", "is_fluid", "moves", "in_equation", "thin_wall", "n", "surface")
+    PER_PARTICLE = ("density", "viscosity", "is_fluid", "moves", "in_equation", "thin_wall", "n", "surface", "held")
 
     def _set_derived(self, added):
         """Recompute the per-particle arrays that follow from kind, phase and position, after ``added`` particles
@@ -194,7 +199,9 @@ class Simulation:
         self.n = np.concatenate([self.n[:kept], np.zeros(added)]) if kept else np.zeros(p.count)
         self.surface = np.concatenate([self.surface[:kept], np.zeros(added, dtype=bool)]) if kept else \
             np.zeros(p.count, dtype=bool)
+        self.held = np.concatenate([self.held[:kept], np.zeros(added)]) if kept else np.zeros(p.count)
         self._no_divergence = np.zeros(p.count)
+        self._nowhere = np.zeros(p.count, dtype=bool)
 
     def add_particles(self, position, velocity, kind, phase):
         """Append particles (inflow); the neighbour list is rebuilt at the next step."""
@@ -213,6 +220,7 @@ class Simulation:
         """Drop the particles where ``remove`` is True (a detached drop that no longer touches anything)."""
         self._renumber(np.nonzero(~remove)[0])
         self._no_divergence = np.zeros(self.particles.count)
+        self._nowhere = np.zeros(self.particles.count, dtype=bool)
         self.neighbours.invalidate()
 
     def announce(self, event):
@@ -270,15 +278,21 @@ class Simulation:
                                            fs.test == "number_density_and_distribution",
                                            fs.distribution_threshold * self.l0)
         self.timers.lap("other")
+        if self.surface_pressure:
+            self.held = self.surface_forces.held_pressure(self, nl)
+            self.timers.lap("tension")
 
         iterations, residual = self._solve_pressure(dt)
         self.timers.lap("pressure")
 
         accel = gradient(p.position, nl.period, nl.start, nl.index, p.pressure, fluid, self.in_equation,
-                         self.re_grad, self.n0_grad, numerics.gradient == "corrected")
+                         self.re_grad, self.n0_grad, numerics.gradient == "corrected",
+                         self.surface if self.surface_pressure else self._nowhere)
         correction = -dt * accel[fluid] / self.density[fluid, None]
         p.velocity[fluid] += correction
         p.position[fluid] += dt * correction
+        if self.shifting is not None:
+            p.position += self.shifting.displacements(self)
         self._wrap()
 
         speed = np.sqrt((p.velocity[fluid] ** 2).sum(axis=1))
@@ -365,7 +379,7 @@ class Simulation:
             p.position, nl.period, nl.start, nl.index, unknown, count, self.in_equation, self.density, self.re_lap,
             self.laplacian_coefficient, solver.compressibility / dt ** 2, div, weight,
             np.where(self.thin_wall, np.maximum(self.n, self.n0), self.n) if self.thin_walls else self.n, self.n0,
-            gamma, dt)
+            gamma, dt, self.held)
         return rows, indptr, indices, values, diag, rhs, gather_guess(rows, p.pressure)
 
     def _solve_pressure(self, dt):
@@ -373,7 +387,7 @@ class Simulation:
         rows, indptr, indices, values, diag, rhs, x = self.pressure_system(dt)
         iterations, residual = solve_cg(indptr, indices, values, diag, rhs, x, solver.tolerance, solver.max_iterations)
         self._require_convergence("pressure solver", "pressure", solver, iterations, residual)
-        scatter_pressure(rows, x, self.particles.pressure, solver.negative == "clamp")
+        scatter_pressure(rows, x, self.particles.pressure, self.clamp_negative, self.held)
         return iterations, residual
 
     def _require_convergence(self, what, field, settings, iterations, residual):

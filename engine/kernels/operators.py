@@ -11,23 +11,26 @@ from numba import njit, prange
 from engine.kernels.neighbours import pair_offset
 from engine.kernels.weight import weight
 
-# the corrective matrix is 1 on a perfect lattice; below this determinant (surfaces) it is not used
+# the corrective matrix is 1 on a perfect lattice; below this determinant (surfaces) it is not used, except at
+# surface particles that hold a Young-Laplace pressure, which take it down to the second (a one-sided stencil
+# needs it there to push a corner in as hard as its pressure says)
 CORRECTION_MIN_DETERMINANT = 0.3
+CORRECTION_MIN_DETERMINANT_OWN = 0.01
 
 
 @njit(cache=True, inline="always")
-def _solve_symmetric(dim, a00, a01, a02, a11, a12, a22, b0, b1, b2):
-    """x = A^-1 b for a symmetric 2x2 (dim 2) or 3x3 matrix, and det A; x = b where det A is small."""
+def _solve_symmetric(dim, a00, a01, a02, a11, a12, a22, b0, b1, b2, smallest=CORRECTION_MIN_DETERMINANT):
+    """x = A^-1 b for a symmetric 2x2 (dim 2) or 3x3 matrix, and det A; x = b where det A <= ``smallest``."""
     if dim == 2:
         det = a00 * a11 - a01 * a01
-        if det <= CORRECTION_MIN_DETERMINANT:
+        if det <= smallest:
             return b0, b1, b2, det
         return (a11 * b0 - a01 * b1) / det, (a00 * b1 - a01 * b0) / det, 0.0, det
     c00 = a11 * a22 - a12 * a12
     c01 = a02 * a12 - a01 * a22
     c02 = a01 * a12 - a02 * a11
     det = a00 * c00 + a01 * c01 + a02 * c02
-    if det <= CORRECTION_MIN_DETERMINANT:
+    if det <= smallest:
         return b0, b1, b2, det
     c11 = a00 * a22 - a02 * a02
     c12 = a01 * a02 - a00 * a12
@@ -37,8 +40,10 @@ def _solve_symmetric(dim, a00, a01, a02, a11, a12, a22, b0, b1, b2):
 
 
 @njit(cache=True, parallel=True)
-def gradient(pos, period, start, index, field, rows, include, re, n0, corrected):
-    """<grad phi>_i = (d/n0) sum (phi_j - phi^_i) r_ij w / r^2, phi^_i the local minimum.
+def gradient(pos, period, start, index, field, rows, include, re, n0, corrected, own_reference):
+    """<grad phi>_i = (d/n0) sum (phi_j - phi^_i) r_ij w / r^2, phi^_i the local minimum, or phi_i itself where
+    ``own_reference`` is set (surface particles that hold a Young-Laplace pressure: a surface particle of high
+    curvature is then pushed inwards by its own pressure; engine/terms/surface_curvature.py).
 
     With ``corrected`` the sum is pre-multiplied by the inverse of (d/n0) sum w r(x)r/r^2
     (Khayyer & Gotoh 2011, PHYSICS 1.8e); where that matrix is near singular (surfaces) the
@@ -51,7 +56,10 @@ def gradient(pos, period, start, index, field, rows, include, re, n0, corrected)
         if not rows[i]:
             continue
         lowest = field[i]
+        own = own_reference[i]
         for m in range(start[i], start[i + 1]):
+            if own:
+                break
             j = index[m]
             if include[j] and field[j] < lowest and pair_offset(pos, i, j, period)[3] < re:
                 lowest = field[j]
@@ -70,7 +78,7 @@ def gradient(pos, period, start, index, field, rows, include, re, n0, corrected)
             g0 += f * dx
             g1 += f * dy
             g2 += f * dz
-            if corrected:
+            if corrected or own:
                 a00 += c * dx * dx
                 a01 += c * dx * dy
                 a02 += c * dx * dz
@@ -80,9 +88,10 @@ def gradient(pos, period, start, index, field, rows, include, re, n0, corrected)
         g0 *= scale
         g1 *= scale
         g2 *= scale
-        if corrected:
+        if corrected or own:
             g0, g1, g2, _ = _solve_symmetric(dim, a00 * scale, a01 * scale, a02 * scale, a11 * scale, a12 * scale,
-                                             a22 * scale, g0, g1, g2)
+                                             a22 * scale, g0, g1, g2,
+                                             CORRECTION_MIN_DETERMINANT_OWN if own else CORRECTION_MIN_DETERMINANT)
         out[i, 0] = g0
         out[i, 1] = g1
         if dim == 3:

@@ -44,6 +44,11 @@ class CaseBase(BaseModel):
         """The ambient liquid when the scene holds it as particles, else None."""
         return getattr(self, "ambient", None)
 
+    def tension_method(self) -> str:
+        """How the liquid's own tension acts: 'potential' (PHYSICS 3) or 'surface_pressure'
+        (engine/terms/surface_curvature.py); only the droplet kind offers the second."""
+        return "potential"
+
     @model_validator(mode="after")
     def _check_resolution(self):
         l0 = self.numerics.l0
@@ -204,6 +209,12 @@ class DropletCase(DropCaseBase):
                                    "ellipse", ge=1.0, le=3.0)
     box_size: Optional[float] = quantity(None, unit="m", description="Inner side of the closed box that the "
                                          "ambient fills; default 4 drop radii", gt=0.0, le=10.0)
+    tension_model: Optional[Literal["potential", "surface_pressure"]] = Field(
+        None, description="How the tension acts: potential, the inter-particle potential of PHYSICS 3 (it also gives "
+        "the liquid a shear stiffness at rest), or surface_pressure, the Young-Laplace jump sigma kappa that the "
+        "free-surface particles hold in the pressure equation, kappa fitted to the surface (no bulk force; needs a "
+        "free surface). Default: surface_pressure for a drop in vacuum, which meets the Laplace and period bars "
+        "where the potential misses them severalfold (docs/wettability.md), potential with an ambient in particles.")
 
     def box_side(self) -> float:
         return self.box_size if self.box_size is not None else 4.0 * self.drop_radius
@@ -225,6 +236,24 @@ class DropletCase(DropCaseBase):
         if self.initial_shape == "square":
             return 0.5 * self.drop_radius * (math.sqrt(math.pi) if d == 2 else (4.0 * math.pi / 3.0) ** (1.0 / 3.0))
         return self.drop_radius * (math.sqrt(self.aspect_ratio) if d == 2 else self.aspect_ratio ** (2.0 / 3.0))
+
+    def tension_method(self) -> str:
+        if self.tension_model is not None:
+            return self.tension_model
+        return "potential" if self.ambient is not None else "surface_pressure"
+
+    @model_validator(mode="after")
+    def _surface_pressure_needs_a_free_surface(self):
+        if self.tension_method() != "surface_pressure":
+            return self
+        if self.ambient is not None:
+            raise ValueError("tension_model = 'surface_pressure' acts on a free surface: leave ambient out, or use "
+                             "tension_model = 'potential' for a drop in an ambient liquid")
+        if self.numerics.pressure.negative == "clamp":
+            raise ValueError("numerics.pressure.negative = 'clamp' cannot go with tension_model = 'surface_pressure': "
+                             "a concave surface holds a negative pressure, and clamping beside it tears the drop "
+                             "apart (docs/wettability.md); leave it out or set 'keep'")
+        return self
 
     @model_validator(mode="after")
     def _box_holds_the_drop(self):

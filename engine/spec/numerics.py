@@ -11,8 +11,11 @@ from engine.spec.fields import STRICT, quantity
 # docs/validation.md). The tension potential uses 4.0 l0 in 2D, wider than the paper's re^p = 3.1 l0
 # (eq. 15): measured with the surface forces in the viscous solve, it cut the spurious speeds severalfold
 # (docs/wettability.md). 3D keeps 3.1 l0 until it is measured there.
-RADII = ("number_density", "gradient", "laplacian", "viscosity", "tension")
-DEFAULT_RADII = {2: (3.1, 2.1, 3.1, 2.1, 4.0), 3: (2.1, 2.1, 3.1, 2.1, 3.1)}
+# The last, curvature, is the radius of the surface fit of the surface-pressure tension model
+# (engine/terms/surface_curvature.py).
+RADII = ("number_density", "gradient", "laplacian", "viscosity", "tension", "curvature")
+TENSION_RADII = ("tension", "curvature")
+DEFAULT_RADII = {2: (3.1, 2.1, 3.1, 2.1, 4.0, 3.1), 3: (2.1, 2.1, 3.1, 2.1, 3.1, 3.1)}
 
 
 class AdaptiveTimeStep(BaseModel):
@@ -69,8 +72,10 @@ class PressureSolver(BaseModel):
                                          gt=0.0, le=1.0)
     compressibility: float = quantity(1.0e-9, unit="1/Pa", description="Quasi-compressibility alpha on the diagonal",
                                       ge=0.0, le=1.0e-3)
-    negative: Literal["clamp", "keep"] = Field("clamp", description="Set negative pressures to zero (clamp), "
-                                               "as single-phase free-surface MPS codes do, or keep them.")
+    negative: Optional[Literal["clamp", "keep"]] = Field(
+        None, description="Set negative pressures to zero (clamp), as single-phase free-surface MPS codes do, or "
+        "keep them; default: keep with the surface-pressure tension model (a concave surface holds a negative "
+        "pressure), clamp otherwise.")
 
 
 class Viscosity(BaseModel):
@@ -103,6 +108,17 @@ class Collision(BaseModel):
     restitution: float = quantity(0.2, unit="1", description="Coefficient of restitution", ge=0.0, le=1.0)
 
 
+class ParticleShifting(BaseModel):
+    """Fickian particle shifting (engine/terms/shifting.py): keeps a pure-pressure liquid ordered."""
+    model_config = STRICT
+    method: Literal["none", "fickian"] = Field("none", description="none, or fickian: move each fluid particle "
+                                               "down its neighbours' density gradient after every step (along the "
+                                               "surface only, near a free surface).")
+    strength: float = quantity(0.05, unit="1", description="Fraction of a particle's displacement from its "
+                               "lattice site undone per step", gt=0.0, le=0.5)
+    largest: float = quantity(0.05, unit="l0", description="Largest shift in one step", gt=0.0, le=0.5)
+
+
 class KernelRadii(BaseModel):
     """Effective radii of the operators in units of l0; defaults depend on the dimension (PHYSICS 1)."""
     model_config = STRICT
@@ -115,6 +131,8 @@ class KernelRadii(BaseModel):
                                           ge=1.5, le=4.5)
     tension: Optional[float] = quantity(None, unit="l0", description="Radius re^p of the tension potential (2D "
                                         "4.0, 3D 3.1; the paper's is 3.1)", ge=1.5, le=4.5)
+    curvature: Optional[float] = quantity(None, unit="l0", description="Radius of the surface fit that gives the "
+                                          "curvature of the surface-pressure tension model (3.1)", ge=1.5, le=4.5)
 
 
 class Numerics(BaseModel):
@@ -138,6 +156,7 @@ class Numerics(BaseModel):
         "depend strongly on the time step; docs/wettability.md).")
     free_surface: FreeSurface = Field(default_factory=FreeSurface, description="Free-surface detection.")
     collision: Collision = Field(default_factory=Collision, description="Collision settings.")
+    shifting: ParticleShifting = Field(default_factory=ParticleShifting, description="Particle shifting.")
     radii: KernelRadii = Field(default_factory=KernelRadii, description="Kernel radii in units of l0.")
     neighbour_skin: float = quantity(0.4, unit="l0", description="Verlet skin: the neighbour list is rebuilt once a "
                                      "particle has moved half of it", ge=0.0, le=2.0)
@@ -167,4 +186,4 @@ class Numerics(BaseModel):
     def largest_radius(self, tension: bool = False) -> float:
         """The largest kernel radius in metres, counting the tension potential only in scenes that have
         tension: it sets wall thickness and the neighbour cutoff."""
-        return max(self.radius(which) for which in RADII if tension or which != "tension")
+        return max(self.radius(which) for which in RADII if tension or which not in TENSION_RADII)

@@ -10,7 +10,8 @@ with c = 1 and a small gamma for the mixed source of Tanaka & Masunaga 2010 (PHY
 and gamma_r = 0.2 for the standard number-density source of Koshizuka & Oka 1996 (PHYSICS 1, step 3).
 
 Unknowns are fluid and wall particles off the free surface; free-surface particles hold P = 0
-(Dirichlet) and dummy particles are not in the equation. The small quasi-compressibility alpha
+(Dirichlet), or sigma kappa where the tension is a surface pressure (engine/terms/surface_curvature.py), and
+dummy particles are not in the equation. The small quasi-compressibility alpha
 (1/Pa) keeps a fully enclosed liquid solvable.
 """
 import numpy as np
@@ -35,8 +36,10 @@ def number_unknowns(in_equation, surface):
 
 @njit(cache=True, parallel=True)
 def assemble_pressure_system(pos, period, start, index, unknown, count, in_equation, density, re, laplacian_coefficient,
-                             compressibility_diag, divergence, divergence_weight, n, n0, gamma, dt):
-    """CSR matrix (indptr, indices, values, diag) and right-hand side of the PPE."""
+                             compressibility_diag, divergence, divergence_weight, n, n0, gamma, dt, held):
+    """CSR matrix (indptr, indices, values, diag) and right-hand side of the PPE; ``held`` is the pressure of
+    the particles outside the system (the surface's Dirichlet value: 0, or sigma kappa with surface-pressure
+    tension), which enters the right-hand side."""
     rows = np.empty(count, dtype=np.int64)
     for i in range(unknown.shape[0]):
         if unknown[i] >= 0:
@@ -59,6 +62,7 @@ def assemble_pressure_system(pos, period, start, index, unknown, count, in_equat
     for row in prange(count):
         i = rows[row]
         d = compressibility_diag
+        known = 0.0
         k = indptr[row]
         for m in range(start[i], start[i + 1]):
             j = index[m]
@@ -73,15 +77,17 @@ def assemble_pressure_system(pos, period, start, index, unknown, count, in_equat
                 indices[k] = unknown[j]
                 values[k] = -c
                 k += 1
+            else:
+                known += c * held[j]
         diag[row] = d
-        rhs[row] = -divergence_weight * divergence[i] / dt + gamma * (n[i] - n0) / (dt * dt * n0)
+        rhs[row] = known - divergence_weight * divergence[i] / dt + gamma * (n[i] - n0) / (dt * dt * n0)
     return rows, indptr, indices, values, diag, rhs
 
 
 @njit(cache=True, parallel=True)
-def scatter_pressure(rows, solution, pressure, clamp_negative):
-    """Write the solution back to particles; every particle not in ``rows`` gets P = 0."""
-    pressure[:] = 0.0
+def scatter_pressure(rows, solution, pressure, clamp_negative, held):
+    """Write the solution back to particles; every particle not in ``rows`` gets its ``held`` pressure."""
+    pressure[:] = held
     for row in prange(rows.shape[0]):
         p = solution[row]
         pressure[rows[row]] = max(p, 0.0) if clamp_negative else p

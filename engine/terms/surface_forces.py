@@ -1,4 +1,5 @@
-"""Surface forces of a scene with tension: the pair potential and, with the paper's model, eqs 9-20.
+"""Surface forces of a scene with tension: the pair potential, with the paper's model eqs 9-20, and with the
+surface-pressure tension model the Young-Laplace pressure that the free surface holds.
 
 Built once per run from the case; a scene without tension has no SurfaceForces at all, so it pays
 nothing. Pairs whose coefficient is zero are skipped inside the kernel; the paper's kernel runs only
@@ -11,6 +12,7 @@ import numpy as np
 from engine.particles import FLUID, INFLOW
 from engine.spec.cases import wall_layers
 from engine.terms.interfacial_tension import potential_acceleration
+from engine.terms.surface_curvature import fill_unfitted, outward_normals, surface_curvature
 from engine.terms.wettability import flat_surface_sums, option_codes, paper_acceleration, pair_coefficients
 
 
@@ -39,6 +41,9 @@ class SurfaceForces:
                 flat_tn=t_n * self.l0 ** (3 - d), flat_tt=t_t * self.l0 ** (3 - d), basis=abs(t_n) * self.l0 ** 2,
                 heaviside_width=options.heaviside_width, codes=option_codes(options))
         self.uses_potential = bool(np.any(self.coefficients != 0.0))
+        self.surface_pressure = case.tension_method() == "surface_pressure"
+        self.curvature_radius = numerics.radius("curvature")
+        self.re_normal = numerics.radius("number_density")
 
     def capillary_dt(self, c1, c2):
         """Galusinski & Vigneaux's limit with Brackbill's inertial step (PHYSICS 1.9-1.10)."""
@@ -61,6 +66,20 @@ class SurfaceForces:
                                       p.phase, FLUID, 0, sim.surface, _padded(p.wall_normal), sim.density, self.l0,
                                       self.re, **self.paper)
         return out
+
+
+    def held_pressure(self, sim, neighbours):
+        """The pressure (Pa) that the free-surface liquid particles hold in the PPE: sigma kappa (Young-Laplace),
+        kappa taken at the surface, half a spacing out from the particles' own layer (engine/terms/surface_curvature.py)."""
+        p, d = sim.particles, self.dimension
+        surface = sim.surface & sim.is_fluid
+        normals = outward_normals(p.position, neighbours.period, neighbours.start, neighbours.index, surface,
+                                  sim.in_equation, self.re_normal)
+        kappa = surface_curvature(p.position, neighbours.period, neighbours.start, neighbours.index, surface, normals,
+                                  self.curvature_radius, (d - 1) / self.l0)
+        kappa = fill_unfitted(p.position, neighbours.period, neighbours.start, neighbours.index, surface, kappa,
+                              self.curvature_radius)
+        return self.sigma * kappa / (1.0 + kappa * self.l0 / (2.0 * (d - 1)))
 
 
 def _padded(normals):

@@ -239,7 +239,8 @@ def paper_acceleration(pos, period, start, index, kind, material, fluid_kind, li
 
 def pair_coefficients(case, material_count, wall_layers):
     """The matrix C[a, b] (N/m^3 in 2D, N/m^2 in 3D) of the pair potential between materials, for a case with
-    tension; the wall is the last material. Zero where the paper's model takes over (the liquid's own rows)."""
+    tension; the wall is the last material. Zero where the paper's model or a surface pressure takes over (the
+    liquid's own row)."""
     n = case.numerics
     d, l0, re = n.dimension, n.l0, n.radius("tension") / n.l0
     sigma = case.tension()
@@ -247,7 +248,7 @@ def pair_coefficients(case, material_count, wall_layers):
     with_ambient = case.ambient_particles() is not None
     if with_ambient:
         matrix[0, 0] = matrix[1, 1] = coefficient(sigma, d, l0, re)
-    else:
+    elif case.tension_method() == "potential":     # a surface pressure replaces the liquid's own potential
         matrix[0, 0] = coefficient(2.0 * sigma, d, l0, re)
     wettability = getattr(case, "wettability", None)
     if wettability is None:

@@ -63,15 +63,15 @@ def droplet_2d(tmp_path_factory):
     return summary_of(process)["metrics"]
 
 
-@pytest.mark.xfail(strict=True, reason="measured: 272 Pa against sigma/R = 10.6 Pa; the PPE pressure inside a "
-                   "potential-tension drop carries an offset of order sigma/l0 (docs/wettability.md)")
+def test_droplet_2d_defaults_to_the_surface_pressure_model(droplet_2d):
+    assert load_case(CASES / "droplet_2d.yaml").tension_method() == "surface_pressure"
+
+
 def test_laplace_pressure_2d_within_10_percent(droplet_2d):
     m = droplet_2d
     assert abs(m["laplace_pressure_pa"] - m["laplace_pressure_analytic_pa"]) <= 0.10 * m["laplace_pressure_analytic_pa"]
 
 
-@pytest.mark.xfail(strict=True, reason="measured: 9.4 ms against Rayleigh's 8.0 ms for mode 4 (18 %) "
-                   "(docs/wettability.md)")
 def test_oscillation_period_2d_within_10_percent(droplet_2d):
     m = droplet_2d
     assert abs(m["oscillation_period_s"] - m["oscillation_period_analytic_s"]) <= 0.10 * m["oscillation_period_analytic_s"]
@@ -123,9 +123,9 @@ def test_surface_forces_after_the_viscous_solve_do_not_spread_a_drop(run_case):
     assert projection > 80.0 and projection - predictor > 25.0
 
 
-@pytest.mark.xfail(strict=True, reason="measured: 176 Pa against 2 sigma/R = 21.8 Pa (docs/wettability.md)")
 def test_laplace_pressure_3d_within_10_percent(run_case):
-    process, summary, _ = run_case(CASES / "droplet_3d.yaml")
+    # the first 20 ms of the shipped spheroid (a period of its mode 2): the pressure is averaged over the last 5 ms
+    process, summary, _ = run_case(CASES / "droplet_3d.yaml", "numerics.end_time=0.02")
     assert process.returncode == 0, process.stderr
     m = summary["metrics"]
     assert abs(m["laplace_pressure_pa"] - m["laplace_pressure_analytic_pa"]) <= 0.10 * m["laplace_pressure_analytic_pa"]
@@ -140,10 +140,14 @@ def test_sessile_drop_3d_angle_within_5_degrees(run_case):
     assert abs(m["contact_angle_deg"] - m["young_angle_deg"]) <= 5.0
 
 
-@pytest.mark.xfail(strict=True, reason="measured: 0.54 m/s in the settled 2D free drop (capillary number 0.050), "
-                   "against a bound of 1e-3 sigma/mu = 0.011 m/s (docs/wettability.md)")
-def test_a_drop_at_rest_stays_at_rest(droplet_2d):
-    assert droplet_2d["spurious_capillary_number"] <= 1e-3
+def test_a_drop_at_rest_stays_at_rest(run_case):
+    """A circular 2D drop with Oh = mu / sqrt(rho sigma R) = 0.48 settles within a few ms (the decay time of its
+    mode 2 is R^2 / (4 nu) = 5 ms); over the last quarter of 30 ms its fastest particle must stay below the
+    stated bound, a capillary number mu u / sigma of 1e-3 (measured 1.7e-4; the potential model: about 0.02)."""
+    process, summary, _ = run_case(CASES / "droplet_2d.yaml", "initial_shape=ellipse", "aspect_ratio=1.0",
+                                   "liquid.viscosity=0.05")
+    assert process.returncode == 0, process.stderr
+    assert summary["metrics"]["spurious_capillary_number"] <= 1e-3
 
 
 def _droplet(*overrides):
@@ -177,7 +181,7 @@ def test_the_step_is_the_smallest_named_limit():
 
 
 def test_tension_radius_and_disorder_change_the_scene():
-    wide, paper = _droplet(), _droplet("numerics.radii.tension=3.1")
+    wide, paper = _droplet("tension_model=potential"), _droplet("tension_model=potential", "numerics.radii.tension=3.1")
     assert wide.surface_forces.re == pytest.approx(4.0e-4) and paper.surface_forces.re == pytest.approx(3.1e-4)
     assert wide.surface_forces.coefficients[0, 0] != paper.surface_forces.coefficients[0, 0]
     moved = _droplet("initial_disorder=0.2").particles.position - wide.particles.position

@@ -59,7 +59,8 @@ def test_gradient_of_a_linear_field_is_exact_on_the_lattice(dim, re_l0):
     nl = neighbours(pos, re)
     rows = interior(pos, re)
     n0 = lattice_reference(dim, re_l0)[0]
-    out = gradient(pos, nl.period, nl.start, nl.index, field, rows, np.ones(len(pos), bool), re, n0, False)
+    out = gradient(pos, nl.period, nl.start, nl.index, field, rows, np.ones(len(pos), bool), re, n0, False,
+                   np.zeros(len(pos), bool))
     assert np.allclose(out[rows], slope, rtol=1e-10)
 
 
@@ -74,7 +75,8 @@ def test_corrected_gradient_is_exact_on_the_lattice_and_differs_off_it(dim):
         nl = neighbours(pos, re)
         rows = interior(pos, re)
         args = (pos, nl.period, nl.start, nl.index, pos @ slope, rows, np.ones(len(pos), bool), re, n0)
-        plain, corrected = gradient(*args, False), gradient(*args, True)
+        nowhere = np.zeros(len(pos), bool)
+        plain, corrected = gradient(*args, False, nowhere), gradient(*args, True, nowhere)
         if jitter == 0.0:
             assert np.allclose(corrected[rows], slope, rtol=1e-10) and np.allclose(plain[rows], slope, rtol=1e-10)
         else:

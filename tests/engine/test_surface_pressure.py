@@ -1,0 +1,130 @@
+"""The surface-pressure tension model and particle shifting against analytic values (engine/terms/surface_curvature.py,
+engine/terms/shifting.py, engine/terms/pressure.py)."""
+import math
+
+import numpy as np
+import pytest
+
+from engine.kernels.operators import gradient
+from engine.spec import SpecError, load_case
+from engine.terms.shifting import lattice_stiffness, near_surface, shift_displacements
+from engine.terms.surface_curvature import fill_unfitted, outward_normals, surface_curvature
+from tests.conftest import CASES
+from tests.engine.test_operators import L0, lattice, neighbours
+
+
+def rings(dim, radius, layers):
+    """A relaxed drop: concentric circles (spheres) a spacing apart, each evenly covered at about l0 spacing;
+    returns the positions and the flag of the outer layer."""
+    points, outer = [], []
+    for k in range(layers):
+        r = radius - k * L0
+        if dim == 2:
+            count = round(2 * math.pi * r / L0)
+            angle = 2 * math.pi * (np.arange(count) + 0.5 * k) / count
+            layer = r * np.column_stack([np.cos(angle), np.sin(angle)])
+        else:           # a Fibonacci sphere
+            count = round(4 * math.pi * r * r / L0 ** 2)
+            z = 1 - (2 * np.arange(count) + 1) / count
+            phi = np.pi * (3 - math.sqrt(5)) * np.arange(count)
+            layer = r * np.column_stack([np.sqrt(1 - z * z) * np.cos(phi), np.sqrt(1 - z * z) * np.sin(phi), z])
+        points.append(layer)
+        outer.append(np.full(len(layer), k == 0))
+    return np.concatenate(points), np.concatenate(outer)
+
+
+@pytest.mark.parametrize("dim, radius", [(2, 20 * L0), (3, 10 * L0)])
+def test_fitted_curvature_of_a_circle_and_a_sphere(dim, radius):
+    pos, surface = rings(dim, radius, 4)
+    re = 3.1 * L0
+    nl = neighbours(pos, re)
+    everyone = np.ones(len(pos), bool)
+    normals = outward_normals(pos, nl.period, nl.start, nl.index, surface, everyone, re)
+    radial = pos[surface] / np.linalg.norm(pos[surface], axis=1)[:, None]
+    assert np.einsum("ij,ij->i", normals[surface, :dim], radial).min() > 0.99
+    kappa = surface_curvature(pos, nl.period, nl.start, nl.index, surface, normals, re, (dim - 1) / L0)
+    exact = (dim - 1) / radius
+    assert np.all(kappa[~surface] == 0.0)
+    assert np.abs(kappa[surface] / exact - 1).max() < 0.03
+    # a flat sheet has none
+    flat = lattice(dim, 10)
+    top = flat[:, -1] == flat[:, -1].max()
+    nl = neighbours(flat, re)
+    normals = outward_normals(flat, nl.period, nl.start, nl.index, top, np.ones(len(flat), bool), re)
+    kappa = surface_curvature(flat, nl.period, nl.start, nl.index, top, normals, re, 1 / L0)
+    inner = top & (np.abs(flat[:, :-1] - flat[:, :-1].mean(axis=0)) < 2 * L0).all(axis=1)
+    assert np.abs(kappa[inner]).max() < 1e-6 / L0
+
+
+def test_a_particle_without_a_fit_takes_its_surface_neighbours_curvature():
+    pos = np.array([[0.0, 0.0], [L0, 0.0], [2 * L0, 0.0], [10 * L0, 0.0]])
+    surface = np.ones(4, bool)
+    value = np.array([np.nan, 2.0, 4.0, np.nan])
+    nl = neighbours(pos, 3.1 * L0)
+    filled = fill_unfitted(pos, nl.period, nl.start, nl.index, surface, value, 3.1 * L0)
+    w1, w2 = (1 - 1 / 3.1) ** 2, (1 - 2 / 3.1) ** 2
+    assert filled[0] == pytest.approx((2 * w1 + 4 * w2) / (w1 + w2))
+    assert filled[1:3].tolist() == [2.0, 4.0] and filled[3] == 0.0      # a lone particle holds no pressure
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_a_surface_particle_is_pushed_by_its_own_pressure(dim):
+    """Own reference: a surface particle of higher pressure than its neighbours is pushed into the liquid; with
+    the neighbours' minimum (plain MPS) it would feel nothing from its own pressure."""
+    pos = lattice(dim, 7)
+    top = np.argmin(np.abs(pos - np.r_[3 * L0 * np.ones(dim - 1), 6 * L0]).sum(axis=1))
+    pressure = np.full(len(pos), 10.0)
+    pressure[top] = 30.0
+    nl = neighbours(pos, 2.1 * L0)
+    rows = np.zeros(len(pos), bool)
+    rows[top] = True
+    own = rows.copy()
+    args = (pos, nl.period, nl.start, nl.index, pressure, rows, np.ones(len(pos), bool), 2.1 * L0, 1.0, True)
+    pushed, plain = gradient(*args, own), gradient(*args, np.zeros(len(pos), bool))
+    assert np.all(plain[top] == 0.0)
+    assert pushed[top, -1] > 0.0 and np.abs(pushed[top, :-1]).max() < 1e-9 * abs(pushed[top, -1])   # -grad P: down
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_shifting_leaves_a_lattice_and_undoes_a_displacement(dim):
+    re, strength = 3.1 * L0, 0.1
+    pos = lattice(dim, 9)
+    centre = np.argmin(np.abs(pos - 4 * L0).sum(axis=1))
+    nl = neighbours(pos, re)
+    inside = np.zeros(len(pos), bool)
+    inside[centre] = True
+    coefficient = strength * L0 ** 2 / lattice_stiffness(dim, re / L0)
+    args = (nl.period, nl.start, nl.index, inside, np.ones(len(pos), bool), np.zeros(len(pos), bool), re,
+            coefficient, 0.5 * L0)
+    assert np.abs(shift_displacements(pos, *args)[centre]).max() < 1e-12 * L0
+    moved = pos.copy()
+    moved[centre, 0] += 0.01 * L0
+    nl = neighbours(moved, re)
+    shift = shift_displacements(moved, nl.period, nl.start, nl.index, *args[3:])[centre]
+    assert shift[0] == pytest.approx(-strength * 0.01 * L0, rel=0.02) and np.abs(shift[1:]).max() < 1e-9 * L0
+
+
+def test_shifting_keeps_surface_particles_on_their_surface():
+    re = 3.1 * L0
+    pos = lattice(2, 9)
+    top = pos[:, 1] == pos[:, 1].max()
+    nl = neighbours(pos, re)
+    near = near_surface(pos, nl.period, nl.start, nl.index, top, re)
+    assert near[top].all() and near[pos[:, 1] > pos[:, 1].max() - 3 * L0].all() and not near[pos[:, 1] < 2 * L0].any()
+    middle = top & (np.abs(pos[:, 0] - 4 * L0) < 0.5 * L0)
+    shift = shift_displacements(pos, nl.period, nl.start, nl.index, middle, np.ones(len(pos), bool), near, re,
+                                0.1 * L0 ** 2 / lattice_stiffness(2, 3.1), 0.5 * L0)
+    assert np.abs(shift[middle]).max() < 1e-12 * L0       # the deficiency would push it out; none is left
+
+
+def test_surface_pressure_is_the_free_drops_default_and_needs_negative_pressures():
+    assert load_case(CASES / "droplet_2d.yaml").tension_method() == "surface_pressure"
+    water = "ambient={name: water, density: 1000.0, viscosity: 1.0e-3, surface_energy: 0.0}"
+    assert load_case(CASES / "droplet_2d.yaml", [water]).tension_method() == "potential"
+    assert load_case(CASES / "sessile_drop_2d.yaml").tension_method() == "potential"
+    with pytest.raises(SpecError, match="acts on a free surface"):
+        load_case(CASES / "droplet_2d.yaml", ["tension_model=surface_pressure", water])
+    with pytest.raises(SpecError, match="negative = 'clamp'"):
+        load_case(CASES / "droplet_2d.yaml", ["numerics.pressure.negative=clamp"])
+    with pytest.raises(SpecError, match="tension_model"):
+        load_case(CASES / "sessile_drop_2d.yaml", ["tension_model=surface_pressure"])
