@@ -52,7 +52,7 @@ def measure(dimension, model, shifting, start, workdir):
            "steps": outcome.summary["steps"], "wall_time_s": time.perf_counter() - started,
            "volume_change_rel": m.get("volume_change_rel"), "spurious_capillary_number": m.get("spurious_capillary_number")}
     if outcome.status == "completed":
-        for name in ("laplace_pressure", "oscillation_period"):
+        for name in ("laplace_pressure",) + (("oscillation_period",) if start != "rest" else ()):
             value, exact = m.get(f"{name}_pa" if name.startswith("laplace") else f"{name}_s"), \
                 m.get(f"{name}_analytic_pa" if name.startswith("laplace") else f"{name}_analytic_s")
             row[name] = value

@@ -314,10 +314,10 @@ class Simulation:
 
     def _forcing(self):
         """Accelerations (body, surface) of every particle: the body force, and in scenes with tension the surface
-        forces (None without tension)."""
+        forces (None without tension, or where the tension is all in the surface pressure)."""
         p = self.particles
         body = np.broadcast_to(self.body, p.position.shape)
-        if self.surface_forces is None:
+        if self.surface_forces is None or not self.surface_forces.has_forces:
             return body, None
         surface = self.surface_forces.acceleration(self, self.neighbours)
         self.timers.lap("tension")

@@ -41,6 +41,7 @@ class SurfaceForces:
                 flat_tn=t_n * self.l0 ** (3 - d), flat_tt=t_t * self.l0 ** (3 - d), basis=abs(t_n) * self.l0 ** 2,
                 heaviside_width=options.heaviside_width, codes=option_codes(options))
         self.uses_potential = bool(np.any(self.coefficients != 0.0))
+        self.has_forces = self.uses_potential or self.paper is not None   # none with a surface pressure in vacuum
         self.surface_pressure = case.tension_method() == "surface_pressure"
         self.curvature_radius = numerics.radius("curvature")
         self.re_normal = numerics.radius("number_density")
@@ -66,7 +67,6 @@ class SurfaceForces:
                                       p.phase, FLUID, 0, sim.surface, _padded(p.wall_normal), sim.density, self.l0,
                                       self.re, **self.paper)
         return out
-
 
     def held_pressure(self, sim, neighbours):
         """The pressure (Pa) that the free-surface liquid particles hold in the PPE: sigma kappa (Young-Laplace),
