@@ -143,7 +143,7 @@ def test_sessile_drop_3d_angle_within_5_degrees(run_case):
 def test_a_drop_at_rest_stays_at_rest(run_case):
     """A circular 2D drop with Oh = mu / sqrt(rho sigma R) = 0.48 settles within a few ms (the decay time of its
     mode 2 is R^2 / (4 nu) = 5 ms); over the last quarter of 30 ms its fastest particle must stay below the
-    stated bound, a capillary number mu u / sigma of 1e-3 (measured 1.7e-4; the potential model: about 0.02)."""
+    stated bound, a capillary number mu u / sigma of 1e-3 (measured 1.7e-4; the potential model: 0.28)."""
     process, summary, _ = run_case(CASES / "droplet_2d.yaml", "initial_shape=ellipse", "aspect_ratio=1.0",
                                    "liquid.viscosity=0.05")
     assert process.returncode == 0, process.stderr
