@@ -119,6 +119,8 @@ def main():
     if args.free_surface_only and path.exists():
         kept = [r for r in json.loads(path.read_text())["rows"] if r["parameter"] not in FREE_SURFACE]
     free = args.free_model
+    if args.free_surface_only and not kept:
+        parser.error(f"--free-surface-only keeps the two-phase rows of {path}, which holds none")
 
     def save(rows):      # after every run, so that an interrupted benchmark keeps what it measured (and kept)
         path.write_text(json.dumps({"volume_bar": VOLUME_BAR, "wall_limit_s": WALL_LIMIT_S, "rows": rows + kept},

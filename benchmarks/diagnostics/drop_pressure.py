@@ -19,6 +19,8 @@ from engine.spec import load_case  # noqa: E402
 
 def main():
     case = load_case(sys.argv[1], sys.argv[3:])
+    if case.tension_method() != "potential":
+        sys.exit("drop_pressure.py diagnoses the pair potential: add tension_model=potential for a free drop")
     sim = Simulation(case, build_scene(case))
     p, l0 = sim.particles, case.numerics.l0
     for _ in range(int(sys.argv[2])):

@@ -111,7 +111,7 @@ def draw(young, start, out, overrides):
 
 
 def ellipse(overrides):
-    case = load_case(ROOT / "cases" / "droplet_2d.yaml", ["initial_shape=ellipse", "aspect_ratio=2.0", "numerics.l0=1e-4",
+    case = load_case(ROOT / "cases" / "droplet_2d.yaml", ["tension_model=potential", "initial_shape=ellipse", "aspect_ratio=2.0", "numerics.l0=1e-4",
                                                           "liquid.viscosity=0.05", "numerics.end_time=0.2", *overrides])
     sim = Simulation(case, build_scene(case))
     for k in range(1, 11):

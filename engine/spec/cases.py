@@ -52,7 +52,7 @@ class CaseBase(BaseModel):
     @model_validator(mode="after")
     def _check_resolution(self):
         l0 = self.numerics.l0
-        needed = 2.0 * self.numerics.largest_radius(self.has_tension) / l0
+        needed = 2.0 * self.numerics.largest_radius(self.has_tension and self.tension_method()) / l0
         problems = []
         for field, length in self.fluid_extents().items():
             if length / l0 < needed:
@@ -214,7 +214,8 @@ class DropletCase(DropCaseBase):
         "the liquid a shear stiffness at rest), or surface_pressure, the Young-Laplace jump sigma kappa that the "
         "free-surface particles hold in the pressure equation, kappa fitted to the surface (no bulk force; needs a "
         "free surface). Default: surface_pressure for a drop in vacuum, which meets the Laplace and period bars "
-        "where the potential misses them severalfold (docs/wettability.md), potential with an ambient in particles.")
+        "where the potential misses them severalfold (docs/wettability.md); potential with an ambient in particles, "
+        "or where numerics.pressure.negative is set to 'clamp' (as specs stored before this model are).")
 
     def box_side(self) -> float:
         return self.box_size if self.box_size is not None else 4.0 * self.drop_radius
@@ -240,7 +241,9 @@ class DropletCase(DropCaseBase):
     def tension_method(self) -> str:
         if self.tension_model is not None:
             return self.tension_model
-        return "potential" if self.ambient is not None else "surface_pressure"
+        if self.ambient is not None or self.numerics.pressure.negative == "clamp":
+            return "potential"      # specs stored before the surface pressure name the clamp: they keep the potential
+        return "surface_pressure"
 
     @model_validator(mode="after")
     def _surface_pressure_needs_a_free_surface(self):

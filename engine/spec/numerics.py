@@ -115,7 +115,7 @@ class ParticleShifting(BaseModel):
     method: Literal["none", "fickian"] = Field("none", description="none, or fickian: move each fluid particle "
                                                "down its neighbours' density gradient after every step (along the "
                                                "surface only, near a free surface).")
-    strength: float = quantity(0.05, unit="1", description="Fraction of a particle's displacement from its "
+    strength: float = quantity(0.1, unit="1", description="Fraction of a particle's displacement from its "
                                "lattice site undone per step", gt=0.0, le=0.5)
     largest: float = quantity(0.05, unit="l0", description="Largest shift in one step", gt=0.0, le=0.5)
 
@@ -184,7 +184,11 @@ class Numerics(BaseModel):
         default = dict(zip(RADII, DEFAULT_RADII[self.dimension]))[which]
         return (chosen if chosen is not None else default) * self.l0
 
-    def largest_radius(self, tension: bool = False) -> float:
-        """The largest kernel radius in metres, counting the tension potential only in scenes that have
-        tension: it sets wall thickness and the neighbour cutoff."""
-        return max(self.radius(which) for which in RADII if tension or which not in TENSION_RADII)
+    def largest_radius(self, tension: Union[bool, str] = False) -> float:
+        """The largest kernel radius in metres: it sets wall thickness and the neighbour cutoff. ``tension`` is
+        False in scenes without tension, or the tension method ('potential', which True also means, or
+        'surface_pressure'), whose one radius counts: the potential's or the curvature fit's."""
+        if tension is True:
+            tension = "potential"
+        counted = {False: (), "potential": ("tension",), "surface_pressure": ("curvature",)}[tension]
+        return max(self.radius(which) for which in RADII if which not in TENSION_RADII or which in counted)

@@ -31,7 +31,7 @@ ALIGNED = 0.0     # surface neighbours whose normal is more than 90 deg from the
 def outward_normals(pos, period, start, index, surface, include, re):
     """Unit outward normal of every surface particle (zero elsewhere): minus the w-weighted mean offset of its
     neighbours in ``include`` (liquid and wall alike)."""
-    n, dim = pos.shape
+    n = pos.shape[0]
     normals = np.zeros((n, 3))
     for i in prange(n):
         if not surface[i]:
@@ -106,6 +106,7 @@ def surface_curvature(pos, period, start, index, surface, normals, radius, large
             continue
         nx, ny, nz = normals[i, 0], normals[i, 1], normals[i, 2]
         if nx == 0.0 and ny == 0.0 and nz == 0.0:
+            kappa[i] = np.nan       # no normal (no neighbours, or perfectly balanced ones): filled in like no fit
             continue
         if dim == 2:
             t1x, t1y, t1z, t2x, t2y, t2z = -ny, nx, 0.0, 0.0, 0.0, 0.0
@@ -146,7 +147,7 @@ def surface_curvature(pos, period, start, index, surface, normals, radius, large
                     a[p, q] += w * basis[p] * basis[q]
             points += 1
         if points < size + 1 or not _solve_in_place(a, b, size):
-            kappa[i] = np.nan       # no fit: filled in from the neighbours by smooth_on_surface
+            kappa[i] = np.nan       # no fit: filled in from the neighbours by fill_unfitted
             continue
         if dim == 2:
             slope = b[1]

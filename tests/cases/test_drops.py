@@ -63,10 +63,6 @@ def droplet_2d(tmp_path_factory):
     return summary_of(process)["metrics"]
 
 
-def test_droplet_2d_defaults_to_the_surface_pressure_model(droplet_2d):
-    assert load_case(CASES / "droplet_2d.yaml").tension_method() == "surface_pressure"
-
-
 def test_laplace_pressure_2d_within_10_percent(droplet_2d):
     m = droplet_2d
     assert abs(m["laplace_pressure_pa"] - m["laplace_pressure_analytic_pa"]) <= 0.10 * m["laplace_pressure_analytic_pa"]
