@@ -50,7 +50,8 @@ def measure(dimension, model, shifting, start, workdir):
     row = {"dim": dimension, "tension_model": model, "shifting": shifting, "start": start,
            "status": outcome.status, "reason": outcome.reason, "particles": outcome.summary["particles"],
            "steps": outcome.summary["steps"], "wall_time_s": time.perf_counter() - started,
-           "volume_change_rel": m.get("volume_change_rel"), "spurious_capillary_number": m.get("spurious_capillary_number")}
+           "volume_change_rel": m.get("volume_change_rel"),
+           "spurious_capillary_number": m.get("spurious_capillary_number")}
     if outcome.status == "completed":
         for name in ("laplace_pressure",) + (("oscillation_period",) if start != "rest" else ()):
             value, exact = m.get(f"{name}_pa" if name.startswith("laplace") else f"{name}_s"), \
@@ -120,7 +121,8 @@ def main():
                         rows.append(row)
                         print(f"{dim}D {model:16s} {shifting:8s} {start:8s} {row['status']:10s} "
                               f"Laplace {row.get('laplace_pressure_error_rel')!s:.6s}  period "
-                              f"{row.get('oscillation_period_error_rel')!s:.6s}  Ca {row['spurious_capillary_number']!s:.7s}"
+                              f"{row.get('oscillation_period_error_rel')!s:.6s}  "
+                              f"Ca {row['spurious_capillary_number']!s:.7s}"
                               f"  {row['wall_time_s']:.0f} s {row['reason'][:70]}", flush=True)
                         path.write_text(json.dumps({"runs": rows}, indent=1))
     plot(rows, path.with_suffix(".png"))

@@ -110,9 +110,9 @@ class Simulation:
         self.thin_walls = tube is not None
         pair_filter = None if tube is None else \
             (lambda pos, start, index: tube.filter_pairs(pos, start, index, self.particles.kind))
-        self.neighbours = NeighbourList(d, scene.lower, scene.upper, scene.period,
-                                        numerics.largest_radius(case.has_tension and case.tension_method()), numerics.neighbour_skin * self.l0,
-                                        pair_filter)
+        reach = numerics.largest_radius(case.has_tension and case.tension_method())
+        self.neighbours = NeighbourList(d, scene.lower, scene.upper, scene.period, reach,
+                                        numerics.neighbour_skin * self.l0, pair_filter)
         self._rebuilt = False
         self.next_id = int(self.particles.ids.max()) + 1 if self.particles.count else 0
         self.observers = ()

@@ -28,8 +28,9 @@ class AdaptiveTimeStep(BaseModel):
     c2 = ``viscous_capillary``; with c2 = 0 it is c1 dt_B. The default c1 = 0.25 is the largest factor at which
     every free-drop run of benchmarks/stability.py with the pair potential stayed stable (tension x0.1 to x10,
     disorder up to 0.2 l0; docs/wettability.md), the potential being what sessile and catheter drops use; with
-    the surface-pressure tension model free drops stay stable up to c1 = 2. The first step of a scene with tension uses c2 = 0: before the flow has started there
-    is no viscous relief (a 3D catheter start at c2 tau_mu blew apart)."""
+    the surface-pressure tension model free drops stay stable up to c1 = 2. The first step of a scene with
+    tension uses c2 = 0: before the flow has started there is no viscous relief (a 3D catheter start at
+    c2 tau_mu blew apart)."""
     model_config = STRICT
     policy: Literal["adaptive"] = "adaptive"
     cfl: float = quantity(0.2, unit="1", description="Courant safety factor on l0/|u|max", gt=0.0, le=1.0)

@@ -70,7 +70,8 @@ class SurfaceForces:
 
     def held_pressure(self, sim, neighbours):
         """The pressure (Pa) that the free-surface liquid particles hold in the PPE: sigma kappa (Young-Laplace),
-        kappa taken at the surface, half a spacing out from the particles' own layer (engine/terms/surface_curvature.py)."""
+        kappa taken at the surface, half a spacing out from the particles' own layer
+        (engine/terms/surface_curvature.py)."""
         p, d = sim.particles, self.dimension
         surface = sim.surface & sim.is_fluid
         normals = outward_normals(p.position, neighbours.period, neighbours.start, neighbours.index, surface,
