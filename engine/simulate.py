@@ -201,7 +201,6 @@ class Simulation:
             np.zeros(p.count, dtype=bool)
         self.held = np.concatenate([self.held[:kept], np.zeros(added)]) if kept else np.zeros(p.count)
         self._no_divergence = np.zeros(p.count)
-        self._nowhere = np.zeros(p.count, dtype=bool)
 
     def add_particles(self, position, velocity, kind, phase):
         """Append particles (inflow); the neighbour list is rebuilt at the next step."""
@@ -220,7 +219,6 @@ class Simulation:
         """Drop the particles where ``remove`` is True (a detached drop that no longer touches anything)."""
         self._renumber(np.nonzero(~remove)[0])
         self._no_divergence = np.zeros(self.particles.count)
-        self._nowhere = np.zeros(self.particles.count, dtype=bool)
         self.neighbours.invalidate()
 
     def announce(self, event):
@@ -287,7 +285,7 @@ class Simulation:
 
         accel = gradient(p.position, nl.period, nl.start, nl.index, p.pressure, fluid, self.in_equation,
                          self.re_grad, self.n0_grad, numerics.gradient == "corrected",
-                         self.surface if self.surface_pressure else self._nowhere)
+                         self.surface & self.surface_pressure)
         correction = -dt * accel[fluid] / self.density[fluid, None]
         p.velocity[fluid] += correction
         p.position[fluid] += dt * correction

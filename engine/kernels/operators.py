@@ -57,12 +57,11 @@ def gradient(pos, period, start, index, field, rows, include, re, n0, corrected,
             continue
         lowest = field[i]
         own = own_reference[i]
-        for m in range(start[i], start[i + 1]):
-            if own:
-                break
-            j = index[m]
-            if include[j] and field[j] < lowest and pair_offset(pos, i, j, period)[3] < re:
-                lowest = field[j]
+        if not own:
+            for m in range(start[i], start[i + 1]):
+                j = index[m]
+                if include[j] and field[j] < lowest and pair_offset(pos, i, j, period)[3] < re:
+                    lowest = field[j]
         g0 = g1 = g2 = 0.0
         a00 = a01 = a02 = a11 = a12 = a22 = 0.0
         for m in range(start[i], start[i + 1]):

@@ -18,15 +18,18 @@ def weight(r, re):
     return re / r - 1.0
 
 
-@lru_cache(maxsize=None)
-def lattice_reference(dimension: int, re_over_l0: float) -> tuple[float, float, int]:
-    """Return (n0, lambda/l0^2, neighbour count) of a perfect lattice, all in units of l0.
-
-    The lattice extends far enough that no site inside re is missed.
-    """
+def lattice_sites(dimension: int, re_over_l0: float) -> np.ndarray:
+    """Offsets (in l0) of the perfect square (cubic) lattice sites around one at the origin, the origin
+    included, reaching far enough that no site inside re is missed."""
     half = int(np.ceil(re_over_l0)) + 1
     axis = np.arange(-half, half + 1, dtype=np.float64)
-    grid = np.stack(np.meshgrid(*([axis] * dimension), indexing="ij"), axis=-1).reshape(-1, dimension)
+    return np.stack(np.meshgrid(*([axis] * dimension), indexing="ij"), axis=-1).reshape(-1, dimension)
+
+
+@lru_cache(maxsize=None)
+def lattice_reference(dimension: int, re_over_l0: float) -> tuple[float, float, int]:
+    """Return (n0, lambda/l0^2, neighbour count) of a perfect lattice, all in units of l0."""
+    grid = lattice_sites(dimension, re_over_l0)
     r = np.sqrt((grid**2).sum(axis=1))
     inside = (r > 0) & (r < re_over_l0)
     w = re_over_l0 / r[inside] - 1.0

@@ -11,7 +11,8 @@ moves a particle away from where its neighbours crowd; k_lattice is the sum's st
 (the sum's change per l0 of displacement, measured in code, :func:`lattice_stiffness`), so A is the fraction of a
 particle's displacement from its lattice site undone per step. Near a free surface the missing neighbours would
 push particles out of the liquid, so there the move keeps only its part along the surface (the normal component
-along the particle's own neighbour deficiency is removed). A move never exceeds ``largest``.
+along the particle's own neighbour deficiency, engine/terms/surface_curvature.outward_normals, is removed).
+A move never exceeds ``largest``.
 """
 from functools import lru_cache
 
@@ -19,15 +20,14 @@ import numpy as np
 from numba import njit, prange
 
 from engine.kernels.neighbours import pair_offset
-from engine.kernels.weight import weight
+from engine.kernels.weight import lattice_sites, weight
+from engine.terms.surface_curvature import outward_normals
 
 
 @lru_cache(maxsize=None)
 def lattice_stiffness(dimension: int, re_over_l0: float) -> float:
     """d(sum_j (r_j - r_i) w / r^2)/d(displacement of i), in units of 1/l0^2, on the perfect lattice."""
-    half = int(np.ceil(re_over_l0)) + 1
-    axis = np.arange(-half, half + 1, dtype=np.float64)
-    grid = np.stack(np.meshgrid(*([axis] * dimension), indexing="ij"), axis=-1).reshape(-1, dimension)
+    grid = lattice_sites(dimension, re_over_l0)
     epsilon = 1e-4
     offset = grid - np.eye(dimension)[0] * epsilon
     r = np.sqrt((offset ** 2).sum(axis=1))
@@ -38,16 +38,16 @@ def lattice_stiffness(dimension: int, re_over_l0: float) -> float:
 
 
 @njit(cache=True, parallel=True)
-def shift_displacements(pos, period, start, index, movable, include, near_surface, re, coefficient, largest):
+def shift_displacements(pos, period, start, index, movable, include, normals, re, coefficient, largest):
     """The shift dr (N, d) in m of every ``movable`` particle (zero elsewhere); neighbours in ``include``;
-    ``coefficient`` = A l0^2 / k_lattice (m^2)."""
+    ``coefficient`` = A l0^2 / k_lattice (m^2). The component along a particle's unit ``normals`` row is removed
+    (a zero row removes nothing)."""
     n, dim = pos.shape
     out = np.zeros((n, dim))
     for i in prange(n):
         if not movable[i]:
             continue
         gx = gy = gz = 0.0
-        mx = my = mz = 0.0
         for m in range(start[i], start[i + 1]):
             j = index[m]
             if not include[j]:
@@ -60,16 +60,10 @@ def shift_displacements(pos, period, start, index, movable, include, near_surfac
             gx += c * dx
             gy += c * dy
             gz += c * dz
-            mx += w * dx
-            my += w * dy
-            mz += w * dz
         sx, sy, sz = -coefficient * gx, -coefficient * gy, -coefficient * gz
-        if near_surface[i]:
-            length = np.sqrt(mx * mx + my * my + mz * mz)
-            if length > 0.0:
-                mx, my, mz = mx / length, my / length, mz / length
-                along = sx * mx + sy * my + sz * mz
-                sx, sy, sz = sx - along * mx, sy - along * my, sz - along * mz
+        mx, my, mz = normals[i, 0], normals[i, 1], normals[i, 2]
+        along = sx * mx + sy * my + sz * mz
+        sx, sy, sz = sx - along * mx, sy - along * my, sz - along * mz
         size = np.sqrt(sx * sx + sy * sy + sz * sz)
         if size > largest:
             sx, sy, sz = sx * largest / size, sy * largest / size, sz * largest / size
@@ -111,5 +105,6 @@ class Shifting:
         """dr (N, d) in m for the fluid particles at the current positions."""
         p, nl = sim.particles, sim.neighbours
         near = near_surface(p.position, nl.period, nl.start, nl.index, sim.surface, self.re)
-        return shift_displacements(p.position, nl.period, nl.start, nl.index, sim.is_fluid, sim.in_equation, near,
-                                   self.re, self.coefficient, self.largest)
+        normals = outward_normals(p.position, nl.period, nl.start, nl.index, near, sim.in_equation, self.re)
+        return shift_displacements(p.position, nl.period, nl.start, nl.index, sim.is_fluid, sim.in_equation,
+                                   normals, self.re, self.coefficient, self.largest)

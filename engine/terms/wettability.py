@@ -23,7 +23,7 @@ import numpy as np
 from numba import njit, prange
 
 from engine.kernels.neighbours import pair_offset
-from engine.kernels.weight import weight
+from engine.kernels.weight import lattice_sites, weight
 from engine.terms.interfacial_tension import coefficient, force_magnitude, split_sum
 
 
@@ -52,9 +52,7 @@ def flat_surface_sums(dimension: int, re: float):
 
     The magnitude of T^n is also the "basis" force on a flat surface particle, in units of l0^2.
     """
-    reach = int(math.ceil(re)) + 1
-    axis = np.arange(-reach, reach + 1, dtype=float)
-    grid = np.stack(np.meshgrid(*([axis] * dimension), indexing="ij"), axis=-1).reshape(-1, dimension)
+    grid = lattice_sites(dimension, re)
     grid = grid[(grid[:, -1] <= 0) & (np.abs(grid).sum(axis=1) > 0)]     # the liquid below a surface particle
     r = np.sqrt((grid ** 2).sum(axis=1))
     fp = force_magnitude(r, re)

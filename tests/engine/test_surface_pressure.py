@@ -94,7 +94,7 @@ def test_shifting_leaves_a_lattice_and_undoes_a_displacement(dim):
     inside = np.zeros(len(pos), bool)
     inside[centre] = True
     coefficient = strength * L0 ** 2 / lattice_stiffness(dim, re / L0)
-    args = (nl.period, nl.start, nl.index, inside, np.ones(len(pos), bool), np.zeros(len(pos), bool), re,
+    args = (nl.period, nl.start, nl.index, inside, np.ones(len(pos), bool), np.zeros((len(pos), 3)), re,
             coefficient, 0.5 * L0)
     assert np.abs(shift_displacements(pos, *args)[centre]).max() < 1e-12 * L0
     moved = pos.copy()
@@ -119,8 +119,9 @@ def test_shifting_keeps_surface_particles_on_their_surface():
     nl = neighbours(moved, re)
     args = (nl.period, nl.start, nl.index, middle, np.ones(len(pos), bool))
     coefficient = strength * L0 ** 2 / lattice_stiffness(2, 3.1)
-    free = shift_displacements(moved, *args, np.zeros(len(pos), bool), re, coefficient, 0.5 * L0)[middle][0]
-    kept = shift_displacements(moved, *args, near, re, coefficient, 0.5 * L0)[middle][0]
+    normals = outward_normals(moved, nl.period, nl.start, nl.index, near, np.ones(len(pos), bool), re)
+    free = shift_displacements(moved, *args, np.zeros((len(pos), 3)), re, coefficient, 0.5 * L0)[middle][0]
+    kept = shift_displacements(moved, *args, normals, re, coefficient, 0.5 * L0)[middle][0]
     assert free[1] > 0.1 * abs(free[0])                    # unrestricted, it would leave the liquid
     assert abs(kept[1]) < 0.1 * abs(kept[0]) and kept[0] < 0     # along the surface, back towards its site
 
