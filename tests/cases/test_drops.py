@@ -214,3 +214,17 @@ def test_each_paper_option_changes_the_force(option):
         sim.step(1e-6)            # free-surface flags for the state
         return sim.surface_forces.acceleration(sim, sim.neighbours)
     assert np.abs(force(f"wettability.paper.{option}") - force()).max() > 0.0
+
+
+def test_shifting_moves_particles_only_when_switched_on():
+    plain = _droplet("initial_disorder=0.2")
+    shifted = _droplet("initial_disorder=0.2", "numerics.shifting.method=fickian", "numerics.shifting.largest=0.02")
+    assert plain.shifting is None and shifted.shifting is not None
+    for sim in (plain, shifted):
+        sim.begin_step()
+        sim.step(sim.dt_towards(1.0))
+    moved = np.linalg.norm(shifted.particles.position - plain.particles.position, axis=1)
+    assert 0 < moved.max() <= 0.02e-4 * (1 + 1e-9)      # a shift, never past numerics.shifting.largest
+    from engine.spec import SpecError
+    with pytest.raises(SpecError, match="numerics.shifting.strength"):
+        load_case(CASES / "droplet_2d.yaml", ["numerics.shifting.strength=0"])
