@@ -2,11 +2,12 @@
 against angle error over resolution.
 
 Each angle is chosen through the energies only: gamma^l = 10.8 mN/m, gamma^sl = 10 mN/m and
-gamma^s = gamma^sl + gamma^l cos(theta_Y). The contact_angle model is given theta_Y itself. The liquid has the
+gamma^s = gamma^sl + gamma^l cos(theta_Y). The contact_angle models are given theta_Y itself. Models: the
+surface-pressure tension with the contact-line force (the default), and the pair potential with each wall model. The liquid has the
 density of water and mu = 0.05 Pa s, so that a 1 mm drop settles in a few tenths of a second.
 
 Writes docs/benchmarks/contact_angle.json and docs/benchmarks/contact_angle.png.
-Usage: python benchmarks/contact_angle.py [--quick]
+Usage: python benchmarks/contact_angle.py [--quick | --only MODEL ... [--resolution]]
 """
 import argparse
 import json
@@ -23,20 +24,26 @@ from engine.runner import run_case  # noqa: E402
 from engine.spec import validate_case  # noqa: E402
 
 GAMMA_L, GAMMA_SL = 10.8e-3, 10.0e-3
+# (tension model, wettability): the pair potential with each wall model, and the surface pressure (the default)
+# with the contact-line force whose wall pull comes from the energies or from the angle
 MODELS = {
-    "adhesion (Tier 1)": {"model": "adhesion"},
-    "contact_angle (input)": {"model": "contact_angle"},
-    "paper, recommended options": {"model": "paper"},
-    "paper, curvature factor none": {"model": "paper", "paper": {"curvature_factor": "none"}},
+    "surface pressure + contact line, energies (default)": ("surface_pressure", {"model": "adhesion"}),
+    "surface pressure + contact line, angle input": ("surface_pressure", {"model": "contact_angle"}),
+    "adhesion (Tier 1)": ("potential", {"model": "adhesion"}),
+    "contact_angle (input)": ("potential", {"model": "contact_angle"}),
+    "paper, recommended options": ("potential", {"model": "paper"}),
+    "paper, curvature factor none": ("potential", {"model": "paper", "paper": {"curvature_factor": "none"}}),
 }
+RESOLVED = "surface pressure + contact line, energies (default)"      # the model of the resolution series
 
 
-def case_for(angle, wettability, l0, end_time):
+def case_for(angle, model, l0, end_time):
+    tension_model, wettability = model
     wettability = dict(wettability)
     if wettability["model"] == "contact_angle":
         wettability["contact_angle"] = angle
     return validate_case({
-        "kind": "sessile_drop", "name": f"sessile-{angle:g}",
+        "kind": "sessile_drop", "name": f"sessile-{angle:g}", "tension_model": tension_model,
         "liquid": {"name": "test liquid", "density": 1000.0, "viscosity": 0.05, "surface_energy": GAMMA_L},
         "solid": {"name": "test plate", "surface_energy": GAMMA_SL + GAMMA_L * math.cos(math.radians(angle))},
         "solid_liquid_energy": GAMMA_SL, "wettability": wettability, "drop_radius": 1.0e-3, "plate_width": 1.0e-2,
@@ -73,7 +80,8 @@ def plot(result, path):
         for r in ok:
             right.annotate(f"l0={r['l0']:g}", (r["wall_time_s"], max(0.05, abs(r["contact_angle_deg"] - r["young_angle_deg"]))),
                            fontsize=7)
-    right.set(xlabel="run time (s)", ylabel="|angle error| (deg)", title="adhesion model, three resolutions")
+    right.set(xlabel="run time (s)", ylabel="|angle error| (deg)", title=f"{result.get('resolution_model', RESOLVED)}"
+              ", three resolutions")
     right.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
@@ -84,6 +92,7 @@ def main():
     parser.add_argument("--quick", action="store_true", help="two angles, one model, short runs (a smoke test)")
     parser.add_argument("--only", nargs="+", choices=list(MODELS), help="rerun these models only, keeping the other "
                         "rows of docs/benchmarks/contact_angle.json")
+    parser.add_argument("--resolution", action="store_true", help="with --only: rerun the resolution series too")
     args = parser.parse_args()
     angles = [30.0, 90.0] if args.quick else [30.0, 60.0, 90.0, 120.0, 150.0]
     models = dict(list(MODELS.items())[:1]) if args.quick else MODELS
@@ -92,20 +101,23 @@ def main():
     previous = ROOT / "docs" / "benchmarks" / "contact_angle.json"
     if args.only:
         result = json.loads(previous.read_text())
+        result.setdefault("resolution_model", "adhesion (Tier 1)")     # files written before the surface pressure
         models = {name: MODELS[name] for name in args.only}
     with tempfile.TemporaryDirectory() as workdir:
-        for name, wettability in models.items():
+        for name, model in models.items():
             rows = []
             for angle in angles:
-                row = {"l0": 1.0e-4, **measure(case_for(angle, wettability, 1.0e-4, end_time), workdir)}
+                row = {"l0": 1.0e-4, **measure(case_for(angle, model, 1.0e-4, end_time), workdir)}
                 print(f"{name:32s} Young {row['young_angle_deg']:6.1f}  emergent {row['contact_angle_deg']}  "
                       f"({row['wall_time_s']:.1f} s, {row['status']})", flush=True)
                 rows.append(row)
             result["angles"][name] = rows
-        for angle in ([] if args.only else [90.0] if args.quick else [30.0, 90.0]):
+        if not args.only or args.resolution:
+            result["resolution"], result["resolution_model"] = {}, RESOLVED
+        for angle in ([] if args.only and not args.resolution else [90.0] if args.quick else [30.0, 90.0]):
             rows = []
             for l0 in ([1.0e-4] if args.quick else [1.25e-4, 1.0e-4, 0.7e-4]):
-                row = {"l0": l0, **measure(case_for(angle, MODELS["adhesion (Tier 1)"], l0, end_time), workdir)}
+                row = {"l0": l0, **measure(case_for(angle, MODELS[RESOLVED], l0, end_time), workdir)}
                 print(f"resolution l0 = {l0:g}: Young {angle:g}, emergent {row['contact_angle_deg']} "
                       f"({row['wall_time_s']:.1f} s)", flush=True)
                 rows.append(row)

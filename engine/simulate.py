@@ -100,6 +100,11 @@ class Simulation:
         self.surface_forces = SurfaceForces(case, scene) if case.has_tension else None
         self.surface_pressure = self.surface_forces is not None and self.surface_forces.surface_pressure
         self.clamp_negative = (numerics.pressure.negative or ("keep" if self.surface_pressure else "clamp")) == "clamp"
+        # With a surface pressure (negative pressures kept) walls meet the liquid at a contact line: a wall particle
+        # there would hold the suction of its own density deficit, and a dry one (on the free surface) its P = 0;
+        # both would pull the liquid along the wall. So walls get the one-sided density source of thin walls
+        # (below), and dry wall particles are left out of the liquid's pressure gradient (docs/wettability.md).
+        self.walls_one_sided = self.surface_pressure
         self.inflow = scene.inflow
         self.shifting = Shifting(numerics) if numerics.shifting.method != "none" else None
         tube = scene.tube
@@ -283,7 +288,8 @@ class Simulation:
         iterations, residual = self._solve_pressure(dt)
         self.timers.lap("pressure")
 
-        accel = gradient(p.position, nl.period, nl.start, nl.index, p.pressure, fluid, self.in_equation,
+        pushing = self.in_equation & ~(self.surface & (p.kind == WALL)) if self.walls_one_sided else self.in_equation
+        accel = gradient(p.position, nl.period, nl.start, nl.index, p.pressure, fluid, pushing,
                          self.re_grad, self.n0_grad, numerics.gradient == "corrected",
                          self.surface & self.surface_pressure)
         correction = -dt * accel[fluid] / self.density[fluid, None]
@@ -376,9 +382,19 @@ class Simulation:
         rows, indptr, indices, values, diag, rhs = assemble_pressure_system(
             p.position, nl.period, nl.start, nl.index, unknown, count, self.in_equation, self.density, self.re_lap,
             self.laplacian_coefficient, solver.compressibility / dt ** 2, div, weight,
-            np.where(self.thin_wall, np.maximum(self.n, self.n0), self.n) if self.thin_walls else self.n, self.n0,
+            self._source_density(), self.n0,
             gamma, dt, self.held)
         return rows, indptr, indices, values, diag, rhs, gather_guess(rows, p.pressure)
+
+    def _source_density(self):
+        """The number density of the PPE's density source: never below n0 where the source is one-sided."""
+        if self.walls_one_sided:
+            one_sided = self.particles.kind == WALL
+        elif self.thin_walls:
+            one_sided = self.thin_wall
+        else:
+            return self.n
+        return np.where(one_sided, np.maximum(self.n, self.n0), self.n)
 
     def _solve_pressure(self, dt):
         solver = self.numerics.pressure

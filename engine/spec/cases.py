@@ -46,7 +46,7 @@ class CaseBase(BaseModel):
 
     def tension_method(self) -> str:
         """How the liquid's own tension acts: 'potential' (PHYSICS 3) or 'surface_pressure'
-        (engine/terms/surface_curvature.py); only the droplet kind offers the second."""
+        (engine/terms/surface_curvature.py); drop kinds offer the second."""
         return "potential"
 
     @model_validator(mode="after")
@@ -180,7 +180,44 @@ class DropCaseBase(CaseBase):
                                        "particles from the lattice at the start (a stress test; fixed seed)",
                                        ge=0.0, le=0.4)
 
+    tension_model: Optional[Literal["potential", "surface_pressure"]] = Field(
+        None, description="How the tension acts: potential, the inter-particle potential of PHYSICS 3 (it also gives "
+        "the liquid a shear stiffness at rest; a wall joins it through the wettability model), or surface_pressure, "
+        "the Young-Laplace jump sigma kappa that the free-surface particles hold in the pressure equation, kappa "
+        "fitted to the surface (no bulk force; needs a free surface), with a wall acting through the unbalanced "
+        "Young force on the contact line. Default: surface_pressure in vacuum, which meets the Laplace, period and "
+        "most sessile-angle bars where the potential misses them (docs/wettability.md); potential with an ambient "
+        "in particles, with the paper's wettability model, or where numerics.pressure.negative is set to 'clamp' "
+        "(as specs stored before this model are).")
+
     has_tension: ClassVar[bool] = True
+
+    def tension_method(self) -> str:
+        if self.tension_model is not None:
+            return self.tension_model
+        wettability = getattr(self, "wettability", None)
+        if self.ambient is not None or self.numerics.pressure.negative == "clamp" or \
+                (wettability is not None and wettability.model == "paper"):
+            return "potential"      # specs stored before the surface pressure name the clamp: they keep the potential
+        return "surface_pressure"
+
+    @model_validator(mode="after")
+    def _surface_pressure_needs_a_free_surface(self):
+        if self.tension_method() != "surface_pressure":
+            return self
+        if self.ambient is not None:
+            raise ValueError("tension_model = 'surface_pressure' acts on a free surface: leave ambient out, or use "
+                             "tension_model = 'potential' for a drop in an ambient liquid")
+        if self.numerics.pressure.negative == "clamp":
+            raise ValueError("numerics.pressure.negative = 'clamp' cannot go with tension_model = 'surface_pressure': "
+                             "a concave surface holds a negative pressure, and clamping beside it tears the drop "
+                             "apart (docs/wettability.md); leave it out or set 'keep'")
+        wettability = getattr(self, "wettability", None)
+        if wettability is not None and wettability.model == "paper":
+            raise ValueError("wettability.model = 'paper' carries the liquid's own tension (eqs 9-20), so it cannot "
+                             "go with tension_model = 'surface_pressure': use tension_model = 'potential' or leave "
+                             "it out")
+        return self
 
     def tension(self) -> float:
         """sigma (N/m) of the drop's surface: against the ambient, or the liquid's surface energy."""
@@ -209,14 +246,6 @@ class DropletCase(DropCaseBase):
                                    "ellipse", ge=1.0, le=3.0)
     box_size: Optional[float] = quantity(None, unit="m", description="Inner side of the closed box that the "
                                          "ambient fills; default 4 drop radii", gt=0.0, le=10.0)
-    tension_model: Optional[Literal["potential", "surface_pressure"]] = Field(
-        None, description="How the tension acts: potential, the inter-particle potential of PHYSICS 3 (it also gives "
-        "the liquid a shear stiffness at rest), or surface_pressure, the Young-Laplace jump sigma kappa that the "
-        "free-surface particles hold in the pressure equation, kappa fitted to the surface (no bulk force; needs a "
-        "free surface). Default: surface_pressure for a drop in vacuum, which meets the Laplace and period bars "
-        "where the potential misses them severalfold (docs/wettability.md); potential with an ambient in particles, "
-        "or where numerics.pressure.negative is set to 'clamp' (as specs stored before this model are).")
-
     def box_side(self) -> float:
         return self.box_size if self.box_size is not None else 4.0 * self.drop_radius
 
@@ -237,26 +266,6 @@ class DropletCase(DropCaseBase):
         if self.initial_shape == "square":
             return 0.5 * self.drop_radius * (math.sqrt(math.pi) if d == 2 else (4.0 * math.pi / 3.0) ** (1.0 / 3.0))
         return self.drop_radius * (math.sqrt(self.aspect_ratio) if d == 2 else self.aspect_ratio ** (2.0 / 3.0))
-
-    def tension_method(self) -> str:
-        if self.tension_model is not None:
-            return self.tension_model
-        if self.ambient is not None or self.numerics.pressure.negative == "clamp":
-            return "potential"      # specs stored before the surface pressure name the clamp: they keep the potential
-        return "surface_pressure"
-
-    @model_validator(mode="after")
-    def _surface_pressure_needs_a_free_surface(self):
-        if self.tension_method() != "surface_pressure":
-            return self
-        if self.ambient is not None:
-            raise ValueError("tension_model = 'surface_pressure' acts on a free surface: leave ambient out, or use "
-                             "tension_model = 'potential' for a drop in an ambient liquid")
-        if self.numerics.pressure.negative == "clamp":
-            raise ValueError("numerics.pressure.negative = 'clamp' cannot go with tension_model = 'surface_pressure': "
-                             "a concave surface holds a negative pressure, and clamping beside it tears the drop "
-                             "apart (docs/wettability.md); leave it out or set 'keep'")
-        return self
 
     @model_validator(mode="after")
     def _box_holds_the_drop(self):

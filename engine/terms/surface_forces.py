@@ -1,5 +1,6 @@
 """Surface forces of a scene with tension: the pair potential, with the paper's model eqs 9-20, and with the
-surface-pressure tension model the Young-Laplace pressure that the free surface holds.
+surface-pressure tension model the Young-Laplace pressure that the free surface holds and, where the liquid meets
+a wall, the unbalanced Young force on the contact line.
 
 Built once per run from the case; a scene without tension has no SurfaceForces at all, so it pays
 nothing. Pairs whose coefficient is zero are skipped inside the kernel; the paper's kernel runs only
@@ -9,8 +10,9 @@ import math
 
 import numpy as np
 
-from engine.particles import FLUID, INFLOW
+from engine.particles import FLUID, INFLOW, WALL
 from engine.spec.cases import wall_layers
+from engine.terms.contact_line import contact_line_edge, contact_line_forces, spread_line_force
 from engine.terms.interfacial_tension import potential_acceleration
 from engine.terms.surface_curvature import fill_unfitted, outward_normals, surface_curvature
 from engine.terms.wettability import flat_surface_sums, option_codes, paper_acceleration, pair_coefficients
@@ -40,9 +42,17 @@ class SurfaceForces:
                 gamma_s=case.solid.surface_energy, gamma_l=self.sigma, gamma_sl=case.solid_liquid_energy,
                 flat_tn=t_n * self.l0 ** (3 - d), flat_tt=t_t * self.l0 ** (3 - d), basis=abs(t_n) * self.l0 ** 2,
                 heaviside_width=options.heaviside_width, codes=option_codes(options))
-        self.uses_potential = bool(np.any(self.coefficients != 0.0))
-        self.has_forces = self.uses_potential or self.paper is not None   # none with a surface pressure in vacuum
         self.surface_pressure = case.tension_method() == "surface_pressure"
+        # with a surface pressure the wall acts through the contact line alone (no potential): its pull, N/m
+        self.adhesion_tension = None
+        if self.surface_pressure and wettability is not None:
+            if wettability.model == "contact_angle":
+                self.adhesion_tension = self.sigma * math.cos(math.radians(wettability.contact_angle))
+            else:
+                self.adhesion_tension = case.solid.surface_energy - case.solid_liquid_energy
+        self.uses_potential = bool(np.any(self.coefficients != 0.0))
+        self.has_forces = self.uses_potential or self.paper is not None or self.adhesion_tension is not None
+        self.contact_cosine = None      # cos(theta) at the contact-line sites of the last step (NaN elsewhere)
         self.curvature_radius = numerics.radius("curvature")
         self.re_normal = numerics.radius("number_density")
 
@@ -66,7 +76,26 @@ class SurfaceForces:
             out += paper_acceleration(p.position, neighbours.period, neighbours.start, neighbours.index, liquid_kind,
                                       p.phase, FLUID, 0, sim.surface, _padded(p.wall_normal), sim.density, self.l0,
                                       self.re, **self.paper)
+        if self.adhesion_tension is not None:
+            out += self.contact_line_acceleration(sim, neighbours)
         return out
+
+    def contact_line_acceleration(self, sim, neighbours):
+        """The unbalanced Young force on the contact line, shared out over the liquid at it
+        (engine/terms/contact_line.py); the sites and their angles are kept in ``contact_cosine``."""
+        p, nl = sim.particles, neighbours
+        surface = sim.surface & sim.is_fluid
+        is_wall = p.kind == WALL
+        edge = contact_line_edge(p.position, nl.period, nl.start, nl.index, sim.is_fluid, sim.surface & is_wall,
+                                 self.l0)
+        normals = outward_normals(p.position, nl.period, nl.start, nl.index, surface | edge, sim.in_equation,
+                                  self.re_normal)
+        kappa = surface_curvature(p.position, nl.period, nl.start, nl.index, surface, normals, self.curvature_radius,
+                                  (self.dimension - 1) / self.l0)
+        force, self.contact_cosine = contact_line_forces(
+            p.position, nl.period, nl.start, nl.index, surface, edge, is_wall, _padded(p.wall_normal), p.wall_depth,
+            normals, kappa, self.curvature_radius, self.l0, self.sigma, self.adhesion_tension)
+        return spread_line_force(p.position, nl.period, nl.start, nl.index, force, sim.is_fluid, sim.density, self.l0)
 
     def held_pressure(self, sim, neighbours):
         """The pressure (Pa) that the free-surface liquid particles hold in the PPE: sigma kappa (Young-Laplace),

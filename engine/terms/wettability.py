@@ -12,6 +12,10 @@ Three models, named in the case's ``wettability.model``:
   named options (:class:`engine.spec.wettability.PaperOptions`). It replaces the pair potential for
   the liquid: it carries both the liquid's tension and its adhesion to the wall.
 
+That is with the pair-potential tension. With the surface-pressure tension model (``tension_model``) there is no
+potential: ``adhesion`` and ``contact_angle`` give the adhesion tension of the contact-line force of
+:mod:`engine.terms.contact_line` (gamma^s - gamma^sl, or gamma^l cos theta), and ``paper`` is refused.
+
 With an ambient liquid in particles, the liquid and the ambient share the wall: their coefficients
 differ by gamma cos(theta) and add up to the cohesion of the liquids, so Young's balance holds for
 the liquid-ambient-solid contact line.
@@ -237,8 +241,8 @@ def paper_acceleration(pos, period, start, index, kind, material, fluid_kind, li
 
 def pair_coefficients(case, material_count, wall_layers):
     """The matrix C[a, b] (N/m^3 in 2D, N/m^2 in 3D) of the pair potential between materials, for a case with
-    tension; the wall is the last material. Zero where the paper's model or a surface pressure takes over (the
-    liquid's own row)."""
+    tension; the wall is the last material. Zero where the paper's model takes over (the liquid's own row) and
+    everywhere with a surface pressure (no ambient then; the wall acts through the contact-line force)."""
     n = case.numerics
     d, l0, re = n.dimension, n.l0, n.radius("tension") / n.l0
     sigma = case.tension()
@@ -249,6 +253,8 @@ def pair_coefficients(case, material_count, wall_layers):
     elif case.tension_method() == "potential":     # a surface pressure replaces the liquid's own potential
         matrix[0, 0] = coefficient(2.0 * sigma, d, l0, re)
     wettability = getattr(case, "wettability", None)
+    if case.tension_method() == "surface_pressure":     # the wall acts at the contact line (contact_line.py)
+        return matrix
     if wettability is None:
         if with_ambient:    # the walls of an ambient's box attract it as it attracts itself, the drop not at all
             matrix[1, material_count - 1] = matrix[1, 1]

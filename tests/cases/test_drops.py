@@ -37,12 +37,47 @@ def test_table_2_case_derives_young_from_the_library(run_case):
 def test_scenes_without_tension_have_no_surface_forces():
     sim = Simulation(case := load_case(CASES / "hydrostatic_2d.yaml"), build_scene(case))
     assert sim.surface_forces is None
-    drop = load_case(CASES / "sessile_drop_2d.yaml")
+    drop = load_case(CASES / "sessile_drop_2d.yaml", ["tension_model=potential"])
     sim = Simulation(drop, build_scene(drop))
     c = sim.surface_forces.coefficients
     assert c[0, 0] > 0 and c[0, 1] > 0 and sim.surface_forces.paper is None
+    assert sim.surface_forces.adhesion_tension is None
     # Tier 1: the wall coefficient is the liquid's times W^a / (2 gamma^l) = 0.949 (PHYSICS 3)
     assert c[0, 1] / c[0, 0] == pytest.approx(20.5 / 21.6, rel=2e-3)
+
+
+def test_with_a_surface_pressure_the_wall_acts_through_the_contact_line_only():
+    drop = load_case(CASES / "sessile_drop_2d.yaml")
+    forces = Simulation(drop, build_scene(drop)).surface_forces
+    assert forces.surface_pressure and not forces.uses_potential and forces.has_forces
+    # the adhesion tension gamma^s - gamma^sl of Table 2 (19.5 - 9.8 mN/m), never an angle
+    assert forces.adhesion_tension == pytest.approx(drop.solid.surface_energy - drop.solid_liquid_energy)
+    angle = load_case(CASES / "sessile_drop_2d.yaml", ["wettability.model=contact_angle",
+                                                        "wettability.contact_angle=60"])
+    forces = Simulation(angle, build_scene(angle)).surface_forces
+    assert forces.adhesion_tension == pytest.approx(0.5 * angle.tension())
+
+
+@pytest.mark.parametrize("start", [60.0, 120.0])
+def test_contact_line_force_pushes_towards_young_from_either_side(start):
+    """On a cap started at 60 or 120 deg, the contact-line force of a Young 30 deg plate pulls the liquid at each
+    edge outwards and that of a 150 deg plate inwards (engine/terms/contact_line.py)."""
+    outward = {}
+    for young in (30.0, 150.0):
+        drop = load_case(CASES / "sessile_drop_2d.yaml", ["liquid.viscosity=0.05", "drop_radius=1e-3",
+                                                          "plate_width=1e-2", f"initial_angle={start}",
+                                                          *energies_for(young)])
+        sim = Simulation(drop, build_scene(drop))
+        for _ in range(2):      # the first step finds the dry wall, the second measures the contact line
+            sim.begin_step()
+            sim.step(1e-6)
+        sites = ~np.isnan(sim.surface_forces.contact_cosine)
+        x = sim.particles.position[:, 0]
+        assert sites.sum() >= 2 and (x[sites] > 0).any() and (x[sites] < 0).any()
+        acceleration = sim.surface_forces.contact_line_acceleration(sim, sim.neighbours)[:, 0]
+        outward[young] = (acceleration * np.sign(x))[sim.is_fluid].sum()
+        assert np.abs(acceleration[~sim.is_fluid]).max() == 0.0
+    assert outward[30.0] > 0.0 > outward[150.0]
 
 
 def test_paper_model_replaces_the_liquid_potential():
@@ -73,9 +108,9 @@ def test_oscillation_period_2d_within_10_percent(droplet_2d):
     assert abs(m["oscillation_period_s"] - m["oscillation_period_analytic_s"]) <= 0.10 * m["oscillation_period_analytic_s"]
 
 
-# figures of the angles that miss the bar (none for 120 deg: measured 121.8 deg)
-SESSILE_MEASURED = {30.0: "40.5 deg", 60.0: "76.6 deg", 90.0: "97.0 deg",
-                    150.0: "the run fails at 0.058 s (a particle leaves the domain)"}
+# figures of the angles that miss the bar with the default surface pressure (measured 32.2, 62.6 and 90.6 deg at
+# 30, 60 and 90 deg; the pair potential gave 40.5, 76.6, 97.0, 121.8 deg and a failed run at 150 deg)
+SESSILE_MEASURED = {120.0: "123.8 deg (120.4 deg from the height)", 150.0: "130.4 deg"}
 
 
 @pytest.mark.parametrize("angle", [30.0, 60.0, 90.0, 120.0, 150.0], ids=lambda a: f"young{a:g}")
@@ -92,9 +127,8 @@ def test_sessile_drop_2d_angle_within_3_degrees_of_young(angle, run_case, reques
     assert abs(summary["metrics"]["contact_angle_deg"] - angle) <= 3.0
 
 
-@pytest.mark.xfail(strict=True, reason="measured: 72.5 deg after the case's 1.0 s; SCR780 spreads slowly (Cox-Voinov: "
-                   "56-72 deg at 1 s, about 30 s to near 26 deg), and the old placement's 26.6 deg came from the "
-                   "viscous solve spreading the surface force (docs/wettability.md)")
+@pytest.mark.xfail(strict=True, reason="measured: 48.0 deg after the case's 1.0 s (the pair potential: 72.5 deg); "
+                   "SCR780 spreads slowly (Cox-Voinov: about 30 s to near 26 deg; docs/wettability.md)")
 def test_table_2_materials_give_26_degrees(run_case):
     process, summary, _ = run_case(CASES / "sessile_drop_2d.yaml")
     assert process.returncode == 0, process.stderr
@@ -103,8 +137,8 @@ def test_table_2_materials_give_26_degrees(run_case):
 
 def _right_angle_drop(run_case, placement):
     """The Young 90 deg drop of docs/wettability.md at a long step (c1 = 0.5), 0.1 s from a half disc."""
-    process, summary, _ = run_case(CASES / "sessile_drop_2d.yaml", "liquid.viscosity=0.05", "liquid.density=1000",
-                                   "drop_radius=1e-3", "plate_width=8e-3", "numerics.end_time=0.1",
+    process, summary, _ = run_case(CASES / "sessile_drop_2d.yaml", "tension_model=potential", "liquid.viscosity=0.05",
+                                   "liquid.density=1000", "drop_radius=1e-3", "plate_width=8e-3", "numerics.end_time=0.1",
                                    "numerics.time_step.capillary=0.5",
                                    f"numerics.surface_forces={placement}", *energies_for(90.0))
     assert process.returncode == 0, process.stderr
@@ -127,8 +161,8 @@ def test_laplace_pressure_3d_within_10_percent(run_case):
     assert abs(m["laplace_pressure_pa"] - m["laplace_pressure_analytic_pa"]) <= 0.10 * m["laplace_pressure_analytic_pa"]
 
 
-@pytest.mark.xfail(strict=True, reason="measured: at Young 90 deg the drop beads up and lifts off the plate; "
-                   "its particles leave the domain at 0.046 s (docs/wettability.md)")
+@pytest.mark.xfail(strict=True, reason="measured: 78.5 deg at Young 90 deg (the top settles flatter than a cap); with "
+                   "the pair potential the drop beads up and leaves the plate (docs/wettability.md)")
 def test_sessile_drop_3d_angle_within_5_degrees(run_case):
     process, summary, _ = run_case(CASES / "sessile_drop_3d.yaml")
     assert process.returncode == 0, process.stderr

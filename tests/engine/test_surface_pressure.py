@@ -150,11 +150,17 @@ def test_held_pressure_is_what_the_surface_imposes_on_a_still_block():
     assert np.allclose(pressure, 7.5, rtol=1e-8)
 
 
-def test_surface_pressure_is_the_free_drops_default_and_needs_negative_pressures():
+def test_surface_pressure_is_the_default_in_vacuum_and_needs_negative_pressures():
     assert load_case(CASES / "droplet_2d.yaml").tension_method() == "surface_pressure"
+    assert load_case(CASES / "sessile_drop_2d.yaml").tension_method() == "surface_pressure"
     water = "ambient={name: water, density: 1000.0, viscosity: 1.0e-3, surface_energy: 0.0}"
     assert load_case(CASES / "droplet_2d.yaml", [water]).tension_method() == "potential"
-    assert load_case(CASES / "sessile_drop_2d.yaml").tension_method() == "potential"
+    # the paper's model carries the liquid's own tension: it keeps the potential, and refuses the surface pressure
+    assert load_case(CASES / "sessile_drop_2d.yaml", ["wettability.model=paper"]).tension_method() == "potential"
+    with pytest.raises(SpecError, match="wettability.model = 'paper'"):
+        load_case(CASES / "sessile_drop_2d.yaml", ["wettability.model=paper", "tension_model=surface_pressure"])
+    # the catheter keeps the potential (its ambient and tube were not tried with the surface pressure)
+    assert load_case(CASES / "catheter_planar_2d.yaml").tension_method() == "potential"
     with pytest.raises(SpecError, match="acts on a free surface"):
         load_case(CASES / "droplet_2d.yaml", ["tension_model=surface_pressure", water])
     # a spec that names the clamp (as every spec stored before this model does) keeps the potential
@@ -162,4 +168,4 @@ def test_surface_pressure_is_the_free_drops_default_and_needs_negative_pressures
     with pytest.raises(SpecError, match="negative = 'clamp'"):
         load_case(CASES / "droplet_2d.yaml", ["tension_model=surface_pressure", "numerics.pressure.negative=clamp"])
     with pytest.raises(SpecError, match="tension_model"):
-        load_case(CASES / "sessile_drop_2d.yaml", ["tension_model=surface_pressure"])
+        load_case(CASES / "catheter_planar_2d.yaml", ["tension_model=surface_pressure"])

@@ -1,0 +1,237 @@
+"""Wettability with the surface-pressure tension model: the unbalanced Young force on the contact line.
+
+The surface pressure sigma kappa (engine/terms/surface_curvature.py) is the interface's normal force per area. On a
+drop that meets a wall the interface is an open surface, and a pressure alone leaves out the two forces at its
+edge, the contact line: the interface's own pull, sigma along its tangent into the interface, and the wall's, the
+adhesion tension gamma^s - gamma^sl (wetting a unit area of wall frees gamma^s and costs gamma^sl; it is the
+adhesional work less gamma^l, paper eqs 5-8). The wall takes their normal parts; along the wall, out from the
+liquid, per unit length of contact line,
+
+    f = (gamma^s - gamma^sl) - sigma cos(theta),
+
+with theta the angle of the interface to the wall, measured through the liquid from the surface particles. The
+energies are the input and the angle is a measurement. f vanishes at Young's angle, so this model enforces Young's
+balance at the contact line: what the sessile-drop tests check with it is that the discrete drop reaches it,
+not that Young's law emerges from a molecular-like balance as with the pair potential (docs/wettability.md).
+With the ``contact_angle`` wettability model the adhesion tension is sigma cos(theta_input) instead.
+
+- Sites: liquid particles less than one spacing above a wall's surface with a dry wall particle (a wall particle
+  on the free surface) within 1.5 l0: the edge of the wetted wall, under an overhang too.
+- The angle at a site: the plane fitted through the surface particles around it, bent by the curvature of the
+  surface nearby (a quadric of its own would rest on two or three points at an edge), followed down to the wall's
+  surface plane.
+- Each site's force (a site stands for l0 of contact line, so its liquid of mass rho l0^d carries f l0^(d-1)) is
+  shared out over the liquid within ``SPREAD`` spacings, as the wedge of liquid at a real contact line carries it.
+"""
+import math
+
+import numpy as np
+from numba import njit, prange
+
+from engine.kernels.neighbours import pair_offset
+from engine.terms.surface_curvature import ALIGNED, _solve_in_place, _tangents
+
+SITE_HEIGHT = 1.0     # a contact-line site is less than this many l0 above a wall's surface
+EDGE_REACH = 1.5      # ... and has a dry wall particle within this many l0
+SPREAD = 2.1          # a site's force is shared by the liquid within this many l0 of it
+
+
+@njit(cache=True)
+def _root_towards_wall(c0, c1, c2):
+    """Smallest s >= 0 with c0 + c1 s + c2 s^2 = 0 (the fitted surface reaching the wall plane), or -1."""
+    if abs(c2) < 1e-12:
+        if abs(c1) < 1e-12:
+            return -1.0
+        s = -c0 / c1
+        return s if s >= 0.0 else -1.0
+    disc = c1 * c1 - 4.0 * c2 * c0
+    if disc < 0.0:
+        return -1.0
+    root = math.sqrt(disc)
+    best = -1.0
+    for s in ((-c1 - root) / (2.0 * c2), (-c1 + root) / (2.0 * c2)):
+        if s >= 0.0 and (best < 0.0 or s < best):
+            best = s
+    return best
+
+
+@njit(cache=True, parallel=True)
+def contact_line_forces(pos, period, start, index, surface, edge, is_wall, wall_normal, wall_depth, normals, kappa,
+                        radius, l0, sigma, adhesion_tension):
+    """Force per unit length of contact line (N/m, along the wall, out from the liquid) at every site among the
+    ``edge`` particles, zero elsewhere, and the cosine of the angle measured there (NaN where it is not a site).
+    ``surface`` marks the free-surface liquid particles that the fit passes through; ``kappa`` is their fitted
+    curvature (1/m, NaN where unfitted)."""
+    n, dim = pos.shape
+    force = np.zeros((n, 3))
+    cosine = np.full(n, np.nan)
+    size = 2 if dim == 2 else 3
+    for i in prange(n):
+        if not edge[i]:
+            continue
+        # the nearest wall particle, and the particle's height above that wall's surface
+        nearest, nearest_r = -1, (SITE_HEIGHT + 1.0) * l0
+        for m in range(start[i], start[i + 1]):
+            j = index[m]
+            if is_wall[j]:
+                r = pair_offset(pos, i, j, period)[3]
+                if r < nearest_r:
+                    nearest, nearest_r = j, r
+        if nearest < 0:
+            continue
+        wx = wall_normal[nearest, 0]
+        wy = wall_normal[nearest, 1]
+        wz = wall_normal[nearest, 2] if dim == 3 else 0.0
+        ox, oy, oz, _ = pair_offset(pos, nearest, i, period)       # from the wall particle to i
+        height = ox * wx + oy * wy + oz * wz - wall_depth[nearest]
+        if height >= SITE_HEIGHT * l0:
+            continue
+        nx, ny, nz = normals[i, 0], normals[i, 1], normals[i, 2]
+        if nx == 0.0 and ny == 0.0 and nz == 0.0:
+            continue
+        if dim == 2:
+            t1x, t1y, t1z, t2x, t2y, t2z = -ny, nx, 0.0, 0.0, 0.0, 0.0
+        else:
+            t1x, t1y, t1z, t2x, t2y, t2z = _tangents(nx, ny, nz)
+        # the surface through the surface particles around i, in units of the radius: a plane h = a + b u (+ c v)
+        # bent by the curvature of the surface nearby (a fit of its own would rest on too few points at an edge)
+        bend = 0.0
+        weights = 0.0
+        for m in range(start[i], start[i + 1]):
+            j = index[m]
+            if surface[j] and not np.isnan(kappa[j]):
+                r = pair_offset(pos, i, j, period)[3]
+                if r < radius:
+                    w = (1.0 - r / radius) ** 2
+                    bend += w * kappa[j]
+                    weights += w
+        bend = -bend / weights * radius / (dim - 1) if weights > 0.0 else 0.0   # h_uu = h_vv, in units of 1/radius
+        a = np.zeros((size, size))
+        b = np.zeros(size)
+        basis = np.zeros(size)
+        points = 0
+        for m in range(start[i], start[i + 1] + 1):
+            if m < start[i + 1]:
+                j = index[m]
+                if not surface[j] or normals[j, 0] * nx + normals[j, 1] * ny + normals[j, 2] * nz < ALIGNED:
+                    continue
+                dx, dy, dz, r = pair_offset(pos, i, j, period)
+                if r >= radius:
+                    continue
+                w = (1.0 - r / radius) ** 2
+            else:
+                dx = dy = dz = 0.0
+                w = 1.0
+            dx, dy, dz = dx / radius, dy / radius, dz / radius
+            u = dx * t1x + dy * t1y + dz * t1z
+            v = dx * t2x + dy * t2y + dz * t2z
+            h = dx * nx + dy * ny + dz * nz - 0.5 * bend * (u * u + v * v)
+            basis[0] = 1.0
+            basis[1] = u
+            if dim == 3:
+                basis[2] = v
+            for p in range(size):
+                b[p] += w * basis[p] * h
+                for q in range(size):
+                    a[p, q] += w * basis[p] * basis[q]
+            points += 1
+        if points < size + 1 or not _solve_in_place(a, b, size):
+            continue
+        # follow the fitted surface down to the wall's surface plane along the steepest descent
+        gu = -(wx * t1x + wy * t1y + wz * t1z)
+        gv = -(wx * t2x + wy * t2y + wz * t2z)
+        g = math.sqrt(gu * gu + gv * gv)
+        s = -1.0
+        if g > 1e-9:
+            gu, gv = gu / g, gv / g
+            wn = wx * nx + wy * ny + wz * nz
+            h_s = b[1] * gu + (b[2] * gv if dim == 3 else 0.0)      # h along the path: b0 + h_s s + h_ss s^2
+            h_ss = 0.5 * bend
+            c0 = height / radius + b[0] * wn
+            c1 = -g + h_s * wn
+            c2 = h_ss * wn
+            s = _root_towards_wall(c0, c1, c2)
+        if s < 0.0 or s > 4.0 * (height + l0) / radius:
+            s = 0.0                                 # no crossing nearby: the slope at the particle
+        u, v = s * gu, s * gv
+        hu = b[1] + bend * u
+        hv = (b[2] if dim == 3 else 0.0) + bend * v
+        fx = nx - hu * t1x - hv * t2x
+        fy = ny - hu * t1y - hv * t2y
+        fz = nz - hu * t1z - hv * t2z
+        length = math.sqrt(fx * fx + fy * fy + fz * fz)
+        fx, fy, fz = fx / length, fy / length, fz / length
+        c = fx * wx + fy * wy + fz * wz
+        c = min(max(c, -1.0), 1.0)
+        # out from the liquid along the wall: the fitted normal's part in the wall plane
+        ex, ey, ez = fx - c * wx, fy - c * wy, fz - c * wz
+        e = math.sqrt(ex * ex + ey * ey + ez * ez)
+        if e < 1e-6:        # the fitted surface lies flat on the wall: no direction along it
+            continue
+        magnitude = adhesion_tension - sigma * c
+        force[i, 0] = magnitude * ex / e
+        force[i, 1] = magnitude * ey / e
+        force[i, 2] = magnitude * ez / e
+        cosine[i] = c
+    return force, cosine
+
+
+@njit(cache=True, parallel=True)
+def spread_line_force(pos, period, start, index, force, is_fluid, density, l0):
+    """Acceleration (m/s^2) of the liquid from the sites' line forces (N/m), each shared out with the weight
+    (1 - r/(SPREAD l0))^2 over the liquid around it and the site itself."""
+    n, dim = pos.shape
+    reach = SPREAD * l0
+    total = np.zeros(n)
+    for i in prange(n):
+        if force[i, 0] == 0.0 and force[i, 1] == 0.0 and force[i, 2] == 0.0:
+            continue
+        acc = 1.0
+        for m in range(start[i], start[i + 1]):
+            j = index[m]
+            if is_fluid[j]:
+                r = pair_offset(pos, i, j, period)[3]
+                if r < reach:
+                    acc += (1.0 - r / reach) ** 2
+        total[i] = acc
+    out = np.zeros((n, dim))
+    for k in prange(n):
+        if not is_fluid[k]:
+            continue
+        ax = ay = az = 0.0
+        if total[k] > 0.0:
+            ax, ay, az = force[k, 0] / total[k], force[k, 1] / total[k], force[k, 2] / total[k]
+        for m in range(start[k], start[k + 1]):
+            i = index[m]
+            if total[i] == 0.0:
+                continue
+            r = pair_offset(pos, k, i, period)[3]
+            if r >= reach:
+                continue
+            share = (1.0 - r / reach) ** 2 / total[i]
+            ax += force[i, 0] * share
+            ay += force[i, 1] * share
+            az += force[i, 2] * share
+        scale = 1.0 / (density[k] * l0 * l0)
+        out[k, 0] = ax * scale
+        out[k, 1] = ay * scale
+        if dim == 3:
+            out[k, 2] = az * scale
+    return out
+
+
+@njit(cache=True, parallel=True)
+def contact_line_edge(pos, period, start, index, is_fluid, dry_wall, l0):
+    """Liquid particles with a dry wall particle (a wall particle on the free surface) within EDGE_REACH l0: the
+    edge of the wetted wall, whatever the angle (under an overhang the edge need not be a free-surface particle)."""
+    n = pos.shape[0]
+    edge = np.zeros(n, dtype=np.bool_)
+    for i in prange(n):
+        if not is_fluid[i]:
+            continue
+        for m in range(start[i], start[i + 1]):
+            j = index[m]
+            if dry_wall[j] and pair_offset(pos, i, j, period)[3] < EDGE_REACH * l0:
+                edge[i] = True
+                break
+    return edge
