@@ -80,8 +80,8 @@ def plot(result, path):
         for r in ok:
             right.annotate(f"l0={r['l0']:g}", (r["wall_time_s"], max(0.05, abs(r["contact_angle_deg"] - r["young_angle_deg"]))),
                            fontsize=7)
-    right.set(xlabel="run time (s)", ylabel="|angle error| (deg)", title=f"{result.get('resolution_model', RESOLVED)}"
-              ", three resolutions")
+    right.set(xlabel="run time (s)", ylabel="|angle error| (deg)")
+    right.set_title(f"{result.get('resolution_model', RESOLVED)}, three resolutions", fontsize=8)
     right.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
