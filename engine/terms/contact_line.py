@@ -29,7 +29,7 @@ import numpy as np
 from numba import njit, prange
 
 from engine.kernels.neighbours import pair_offset
-from engine.terms.surface_curvature import ALIGNED, _solve_in_place, _tangents
+from engine.terms.surface_curvature import _solve_in_place, _tangents, fit_point
 
 SITE_HEIGHT = 1.0     # a contact-line site is less than this many l0 above a wall's surface
 EDGE_REACH = 1.5      # ... and has a dry wall particle within this many l0
@@ -110,19 +110,10 @@ def contact_line_forces(pos, period, start, index, surface, edge, is_wall, wall_
         b = np.zeros(size)
         basis = np.zeros(size)
         points = 0
-        for m in range(start[i], start[i + 1] + 1):
-            if m < start[i + 1]:
-                j = index[m]
-                if not surface[j] or normals[j, 0] * nx + normals[j, 1] * ny + normals[j, 2] * nz < ALIGNED:
-                    continue
-                dx, dy, dz, r = pair_offset(pos, i, j, period)
-                if r >= radius:
-                    continue
-                w = (1.0 - r / radius) ** 2
-            else:
-                dx = dy = dz = 0.0
-                w = 1.0
-            dx, dy, dz = dx / radius, dy / radius, dz / radius
+        for m in range(start[i], start[i + 1] + 1):     # the last one is the site itself
+            dx, dy, dz, w = fit_point(pos, period, start, index, i, m, surface, normals, radius)
+            if w == 0.0:
+                continue
             u = dx * t1x + dy * t1y + dz * t1z
             v = dx * t2x + dy * t2y + dz * t2z
             h = dx * nx + dy * ny + dz * nz - 0.5 * bend * (u * u + v * v)

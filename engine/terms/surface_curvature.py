@@ -94,6 +94,23 @@ def _tangents(nx, ny, nz):
     return t1x, t1y, t1z, ny * t1z - nz * t1y, nz * t1x - nx * t1z, nx * t1y - ny * t1x
 
 
+@njit(cache=True, inline="always")
+def fit_point(pos, period, start, index, i, m, surface, normals, radius):
+    """Offset from particle i (in units of ``radius``) and weight (1 - r/radius)^2 of the m-th point of a fit
+    around i: its surface neighbours within ``radius`` whose normal is within 90 deg of its own, and for
+    m = start[i + 1] the particle itself (weight 1); weight 0 for a neighbour left out."""
+    if m == start[i + 1]:
+        return 0.0, 0.0, 0.0, 1.0
+    j = index[m]
+    if not surface[j] or normals[j, 0] * normals[i, 0] + normals[j, 1] * normals[i, 1] + \
+            normals[j, 2] * normals[i, 2] < ALIGNED:
+        return 0.0, 0.0, 0.0, 0.0
+    dx, dy, dz, r = pair_offset(pos, i, j, period)
+    if r >= radius:
+        return 0.0, 0.0, 0.0, 0.0
+    return dx / radius, dy / radius, dz / radius, (1.0 - r / radius) ** 2
+
+
 @njit(cache=True, parallel=True)
 def surface_curvature(pos, period, start, index, surface, normals, radius, largest):
     """Total curvature kappa (1/m; > 0 where the surface is convex) of every surface particle, zero elsewhere;
@@ -117,18 +134,9 @@ def surface_curvature(pos, period, start, index, surface, normals, radius, large
         basis = np.zeros(size)
         points = 0
         for m in range(start[i], start[i + 1] + 1):     # the last one is the particle itself
-            if m < start[i + 1]:
-                j = index[m]
-                if not surface[j] or normals[j, 0] * nx + normals[j, 1] * ny + normals[j, 2] * nz < ALIGNED:
-                    continue
-                dx, dy, dz, r = pair_offset(pos, i, j, period)
-                if r >= radius:
-                    continue
-                w = (1.0 - r / radius) ** 2
-            else:           # the particle itself
-                dx = dy = dz = 0.0
-                w = 1.0
-            dx, dy, dz = dx / radius, dy / radius, dz / radius      # the fit in units of the radius
+            dx, dy, dz, w = fit_point(pos, period, start, index, i, m, surface, normals, radius)
+            if w == 0.0:
+                continue
             h = dx * nx + dy * ny + dz * nz
             u = dx * t1x + dy * t1y + dz * t1z
             basis[0] = 1.0
