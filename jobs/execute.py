@@ -14,7 +14,7 @@ import traceback
 from engine.io import checkpoint
 from engine.simulate import Observer
 from engine.spec import SpecError
-from engine.spec.loading import validate_case
+from engine.spec.loading import validate_stored_case
 from jobs.progress import ProgressBar     # the CLI's progress lines are the job's log
 
 HEARTBEAT_S = 2.0        # how often a running job says it is alive, whatever the engine is doing
@@ -99,7 +99,7 @@ def _run(store, job, log, shutdown):
     stamp = time.strftime("%Y-%m-%d %H:%M:%S")
     log.write(f"{stamp} job {job_id} attempt {job['attempts']} on {worker}\n")
     try:
-        case = validate_case(job["spec"])
+        case = validate_stored_case(job["spec"])
     except SpecError as error:      # the stored spec was valid when submitted: only a code change can do this
         reason = "the stored spec no longer validates: " + "; ".join(error.lines)
         log.write(reason + "\n")

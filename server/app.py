@@ -25,7 +25,7 @@ from starlette.concurrency import run_in_threadpool
 from engine.spec import SpecError
 from engine.spec.cases import CASE_KINDS, CaseSpec
 from engine.spec.library import load_library, resolve_materials
-from engine.spec.loading import read_case_file, set_fields, shipped_cases, validate_case
+from engine.spec.loading import read_case_file, set_fields, shipped_cases, validate_case, validate_stored_case
 from jobs.service import JobService, Refused, Settings
 from jobs.store import FINAL_STATES
 from server.models import (CaseKindOut, CaseOut, ComparisonIn, ComparisonOut, ComparisonRow, ErrorResponse,
@@ -436,7 +436,7 @@ def _override(data, values):
 def _row(job) -> ComparisonRow:
     metrics = (job["summary"] or {}).get("metrics", {})
     try:
-        young = validate_case(job["spec"]).young_angle_deg()
+        young = validate_stored_case(job["spec"]).young_angle_deg()
     except (SpecError, AttributeError):
         young = None
     return ComparisonRow(variant=job["variant"] or "", job_id=job["id"], state=job["state"], drops=job["drops"],

@@ -23,7 +23,7 @@ from engine.runner import run_case  # noqa: E402
 from engine.spec import load_case, validate_case  # noqa: E402
 
 PLACEMENTS = ("projection", "predictor")
-RIGHT_ANGLE = ["liquid.viscosity=0.05", "liquid.density=1000", "solid.surface_energy=0.0108",
+RIGHT_ANGLE = ["tension_model=potential", "liquid.viscosity=0.05", "liquid.density=1000", "solid.surface_energy=0.0108",
                "solid_liquid_energy=0.0108", "drop_radius=1e-3", "plate_width=8e-3", "numerics.end_time=0.1"]
 TATE_LOW_RATE = ["injection.flow_rate=4.4e-10", "numerics.end_time=12", "numerics.output_interval=0.25",
                  "numerics.time_step.viscous_capillary=0"]
@@ -40,7 +40,8 @@ def runs(name):
     elif name == "table2":
         for c1 in (0.25, 0.0625):
             for placement in PLACEMENTS:
-                yield f"{placement} c1={c1}", load_case(sessile, [f"numerics.time_step.capillary={c1}",
+                yield f"{placement} c1={c1}", load_case(sessile, ["tension_model=potential",
+                                                                  f"numerics.time_step.capillary={c1}",
                                                                   f"numerics.surface_forces={placement}"])
     elif name == "sweep":
         for placement in PLACEMENTS:

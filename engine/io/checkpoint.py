@@ -36,6 +36,7 @@ def create(file, sim):
                              dtype=array.dtype, chunks=True)
         g.create_dataset("neighbour_reference", shape=(0, sim.dimension), maxshape=(None, sim.dimension),
                          dtype="f8", chunks=True)
+        g.create_dataset("surface", shape=(0,), maxshape=(None,), dtype="u1", chunks=True)
         g.create_dataset("scalars", shape=(len(SCALARS),), dtype="f8")
         g.create_dataset("counts", shape=(len(COUNTS),), dtype="i8")
         g.create_dataset("state", shape=(0,), maxshape=(None,), dtype="u1", chunks=True)
@@ -55,6 +56,8 @@ def write(file, sim, keep):
     reference = np.zeros((0, sim.dimension)) if reference is None else reference     # none: rebuilt at resume
     g["neighbour_reference"].resize(len(reference), axis=0)
     g["neighbour_reference"][...] = reference
+    g["surface"].resize(len(sim.surface), axis=0)       # the last step's free surface: the next step's forces read it
+    g["surface"][...] = sim.surface
     values = {"dt_previous": np.nan if sim.dt_previous is None else sim.dt_previous}
     g["scalars"][...] = [values[name] if name in values else getattr(sim, name) for name in SCALARS]
     g["counts"][...] = [file["VTKHDF/Steps/Values"].shape[0], file["VTKHDF/Points"].shape[0],
@@ -72,6 +75,7 @@ def write(file, sim, keep):
 class Checkpoint:
     arrays: dict        # per-particle arrays by name
     neighbour_reference: np.ndarray     # (N, d) positions of the last neighbour build, or (0, d)
+    surface: np.ndarray     # (N,) free-surface flags of the last step, or (0,) in files written before they were kept
     scalars: dict       # SCALARS by name
     states: list        # one dict of attributes per kept object, in the order given to write()
     counts: dict        # COUNTS by name: the frames, points, health rows and events that precede it
@@ -90,12 +94,13 @@ def read(path):
             g = f["checkpoint"][SLOTS[int(f["checkpoint/current"][0])]]
             arrays = {name: g[name][...] for name in Particles.PER_PARTICLE}
             reference = g["neighbour_reference"][...]
+            surface = g["surface"][...].astype(bool) if "surface" in g else np.zeros(0, dtype=bool)
             scalars = dict(zip(SCALARS, g["scalars"][...].tolist()))
             counts = dict(zip(COUNTS, g["counts"][...].tolist()))
             states = pickle.loads(g["state"][...].tobytes())
     except (OSError, KeyError, pickle.UnpicklingError, EOFError):
         return None
-    return Checkpoint(arrays, reference, scalars, states, counts)
+    return Checkpoint(arrays, reference, surface, scalars, states, counts)
 
 
 def truncate(file, checkpoint):
@@ -125,6 +130,8 @@ def restore_simulation(sim, checkpoint):
     sim.dt_previous = None if np.isnan(s["dt_previous"]) else s["dt_previous"]
     sim.max_speed, sim.max_acceleration = s["max_speed"], s["max_acceleration"]
     sim._set_derived(p.count)
+    if len(checkpoint.surface) == p.count:
+        sim.surface = checkpoint.surface.copy()
     reference = checkpoint.neighbour_reference
     if len(reference) == p.count:
         sim.neighbours.build(reference)     # the list the run had, from the positions it was built from

@@ -287,7 +287,7 @@ class SessileDropCase(DropCaseBase):
                                     "holding the area of the half disc (the volume of the hemisphere in 3D) of "
                                     "drop_radius: 90 is the half disc. Geometry only, never seen by the wettability "
                                     "model; a start below the expected angle lets the drop recede to it, a start "
-                                    "above lets it advance. The cap must be at least one tension kernel radius high",
+                                    "above lets it advance. The cap must be at least one kernel radius (the largest) high",
                                     ge=10.0, le=150.0)
     solid_liquid_energy: float = quantity(unit="N/m", description="Interfacial energy gamma^sl between plate and "
                                           "liquid", ge=0.0, le=1.0)
@@ -334,10 +334,10 @@ class SessileDropCase(DropCaseBase):
             raise ValueError("sessile_drop with an ambient in particles is not supported yet: leave ambient out "
                              "(the energies are tensions against the ambient)")
         angle = self.young_angle_deg() if self.wettability.model != "contact_angle" else self.wettability.contact_angle
-        reach, start_height = self.numerics.largest_radius(True), self.cap_height(self.initial_angle)
+        reach, start_height = self.numerics.largest_radius(self.tension_method()), self.cap_height(self.initial_angle)
         if start_height < reach:
             raise ValueError(f"initial_angle = {self.initial_angle:g} deg starts the drop as a film "
-                             f"{start_height:.3g} m high, thinner than the tension kernel "
+                             f"{start_height:.3g} m high, thinner than the largest kernel "
                              f"radius {reach:.3g} m: raise initial_angle or drop_radius, or refine l0")
         # the plate holds the wider of the starting cap and the equilibrium one (flatter ones sized at 5 deg)
         angle = min(max(angle, 5.0), self.initial_angle)

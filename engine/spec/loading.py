@@ -105,6 +105,15 @@ def validate_case(data: dict):
         raise SpecError([_describe(error_item, CASE_KINDS[kind]) for error_item in error.errors()]) from None
 
 
+def validate_stored_case(data: dict):
+    """Validate a spec that an earlier run stored (a job's spec), as it ran then. Stored sessile_drop specs without
+    a ``tension_model`` key were written when the pair potential was that kind's only tension model; every spec
+    stored since carries the key."""
+    if isinstance(data, dict) and data.get("kind") == "sessile_drop" and "tension_model" not in data:
+        data = {**data, "tension_model": "potential"}
+    return validate_case(data)
+
+
 def load_case(path, overrides=()):
     """Read a case file, replace material keys by library entries, apply overrides and validate."""
     from engine.spec.library import resolve_materials   # here: the library module imports this one

@@ -27,8 +27,8 @@ class AdaptiveTimeStep(BaseModel):
     dt_B = sqrt(rho l0^3 / (2 pi sigma)), tau_mu = mu l0 / sigma, c1 = ``capillary`` and
     c2 = ``viscous_capillary``; with c2 = 0 it is c1 dt_B. The default c1 = 0.25 is the largest factor at which
     every free-drop run of benchmarks/stability.py with the pair potential stayed stable (tension x0.1 to x10,
-    disorder up to 0.2 l0; docs/wettability.md), the potential being what sessile and catheter drops use; with
-    the surface-pressure tension model free drops stay stable up to c1 = 2. The first step of a scene with
+    disorder up to 0.2 l0; docs/wettability.md), the potential being what catheter drops use; with the
+    surface-pressure tension model (the drop kinds' default in vacuum) free drops stay stable up to c1 = 2. The first step of a scene with
     tension uses c2 = 0: before the flow has started there is no viscous relief (a 3D catheter start at
     c2 tau_mu blew apart)."""
     model_config = STRICT

@@ -36,9 +36,10 @@ class Wettability(BaseModel):
     """How the wall attracts the liquid; only the ``contact_angle`` model takes an angle."""
     model_config = STRICT
     model: Literal["adhesion", "contact_angle", "paper"] = Field(
-        "adhesion", description="adhesion: pair potential with the adhesional work of the three energies (Tier 1, "
-        "no angle input); contact_angle: the same potential from a prescribed angle (conventional); paper: the "
-        "paper's eqs 9-20 (Tier 2).")
+        "adhesion", description="adhesion: the wall's pull from the three energies, no angle input (with the pair "
+        "potential: the adhesional work sets the wall's coefficient, Tier 1; with the surface pressure: "
+        "gamma^s - gamma^sl pulls on the contact line); contact_angle: the same from a prescribed angle "
+        "(conventional); paper: the paper's eqs 9-20 (Tier 2; pair-potential tension only).")
     contact_angle: Optional[float] = quantity(None, unit="deg", description="Prescribed contact angle, for the "
                                               "contact_angle model only", ge=0.0, le=180.0)
     paper: PaperOptions = Field(default_factory=PaperOptions, description="Options of the paper model.")

@@ -21,7 +21,10 @@ With the ``contact_angle`` wettability model the adhesion tension is sigma cos(t
   surface nearby (a quadric of its own would rest on two or three points at an edge), followed down to the wall's
   surface plane.
 - Each site's force (a site stands for l0 of contact line, so its liquid of mass rho l0^d carries f l0^(d-1)) is
-  shared out over the liquid within ``SPREAD`` spacings, as the wedge of liquid at a real contact line carries it.
+  shared out over the liquid within ``SPREAD`` spacings (at most the fit's radius, which the neighbour lists
+  reach), as the wedge of liquid at a real contact line carries it. On the square lattice the sites along a
+  diagonal stretch of a 3D contact line are fewer per length (about 0.71 per l0), so the force there is weaker:
+  that changes how fast the line moves, not where it stops (f = 0 at Young either way).
 """
 import math
 
@@ -70,7 +73,7 @@ def contact_line_forces(pos, period, start, index, surface, edge, is_wall, wall_
         if not edge[i]:
             continue
         # the nearest wall particle, and the particle's height above that wall's surface
-        nearest, nearest_r = -1, (SITE_HEIGHT + 1.0) * l0
+        nearest, nearest_r = -1, min((SITE_HEIGHT + 1.0) * l0, radius)     # within the fit's (listed) reach
         for m in range(start[i], start[i + 1]):
             j = index[m]
             if is_wall[j]:
@@ -168,11 +171,10 @@ def contact_line_forces(pos, period, start, index, surface, edge, is_wall, wall_
 
 
 @njit(cache=True, parallel=True)
-def spread_line_force(pos, period, start, index, force, is_fluid, density, l0):
+def spread_line_force(pos, period, start, index, force, is_fluid, density, l0, reach):
     """Acceleration (m/s^2) of the liquid from the sites' line forces (N/m), each shared out with the weight
-    (1 - r/(SPREAD l0))^2 over the liquid around it and the site itself."""
+    (1 - r/reach)^2 over the liquid within ``reach`` (m) of it and the site itself."""
     n, dim = pos.shape
-    reach = SPREAD * l0
     total = np.zeros(n)
     for i in prange(n):
         if force[i, 0] == 0.0 and force[i, 1] == 0.0 and force[i, 2] == 0.0:

@@ -12,7 +12,7 @@ import numpy as np
 
 from engine.particles import FLUID, INFLOW, WALL
 from engine.spec.cases import wall_layers
-from engine.terms.contact_line import contact_line_edge, contact_line_forces, spread_line_force
+from engine.terms.contact_line import SPREAD, contact_line_edge, contact_line_forces, spread_line_force
 from engine.terms.interfacial_tension import potential_acceleration
 from engine.terms.surface_curvature import fill_unfitted, outward_normals, surface_curvature
 from engine.terms.wettability import flat_surface_sums, option_codes, paper_acceleration, pair_coefficients
@@ -95,7 +95,8 @@ class SurfaceForces:
         force, self.contact_cosine = contact_line_forces(
             p.position, nl.period, nl.start, nl.index, surface, edge, is_wall, _padded(p.wall_normal), p.wall_depth,
             normals, kappa, self.curvature_radius, self.l0, self.sigma, self.adhesion_tension)
-        return spread_line_force(p.position, nl.period, nl.start, nl.index, force, sim.is_fluid, sim.density, self.l0)
+        return spread_line_force(p.position, nl.period, nl.start, nl.index, force, sim.is_fluid, sim.density, self.l0,
+                                 min(SPREAD * self.l0, self.curvature_radius))
 
     def held_pressure(self, sim, neighbours):
         """The pressure (Pa) that the free-surface liquid particles hold in the PPE: sigma kappa (Young-Laplace),

@@ -69,6 +69,24 @@ def test_a_resumed_catheter_run_gives_the_same_drop(tmp_path):
         assert len(f["events"]) == 1 and f.attrs["resumed"] == 1
 
 
+def test_a_resumed_sessile_drop_keeps_its_contact_line(tmp_path):
+    """The contact-line force reads the last step's free surface, so the checkpoint keeps those flags: a
+    resumed drop goes on exactly as the uninterrupted one."""
+    case = load_case(ROOT / "cases" / "sessile_drop_2d.yaml", [
+        "liquid.viscosity=0.05", "liquid.density=1000", "drop_radius=1e-3", "plate_width=1e-2",
+        "liquid.surface_energy=0.0108", "solid.surface_energy=0.0154", "solid_liquid_energy=0.010",   # Young 60 deg
+        "numerics.end_time=0.01", "numerics.output_interval=0.005"])
+    assert case.tension_method() == "surface_pressure"
+    whole = run_case(case, tmp_path / "whole.h5")
+    part = run_case(case, tmp_path / "part.h5", stop_requested=_stop_after(whole.summary["steps"] // 2))
+    assert part.status == "interrupted" and checkpoint.read(tmp_path / "part.h5").surface.any()
+    resumed = run_case(case, tmp_path / "part.h5", resume=True)
+    assert resumed.status == "completed" and resumed.summary["steps"] == whole.summary["steps"]
+    x_whole, _, _ = _final(tmp_path / "whole.h5")
+    x_part, _, _ = _final(tmp_path / "part.h5")
+    assert np.abs(x_whole - x_part).max() < 1e-6 * case.numerics.l0
+
+
 def test_a_file_without_a_checkpoint_starts_over(tmp_path):
     case = load_case(ROOT / "cases" / "hydrostatic_2d.yaml", ["numerics.end_time=0.05"])
     (tmp_path / "r.h5").write_bytes(b"not an HDF5 file")

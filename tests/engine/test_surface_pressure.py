@@ -1,5 +1,6 @@
 """The surface-pressure tension model and particle shifting against analytic values (engine/terms/surface_curvature.py,
 engine/terms/shifting.py, engine/terms/pressure.py)."""
+import json
 import math
 
 import numpy as np
@@ -7,6 +8,7 @@ import pytest
 
 from engine.kernels.operators import gradient
 from engine.spec import SpecError, load_case
+from engine.spec.loading import validate_stored_case
 from engine.terms.shifting import lattice_stiffness, near_surface, shift_displacements
 from engine.terms.surface_curvature import fill_unfitted, outward_normals, surface_curvature
 from tests.conftest import CASES
@@ -169,3 +171,16 @@ def test_surface_pressure_is_the_default_in_vacuum_and_needs_negative_pressures(
         load_case(CASES / "droplet_2d.yaml", ["tension_model=surface_pressure", "numerics.pressure.negative=clamp"])
     with pytest.raises(SpecError, match="tension_model"):
         load_case(CASES / "catheter_planar_2d.yaml", ["tension_model=surface_pressure"])
+
+
+def test_a_stored_sessile_spec_runs_with_the_tension_model_it_was_stored_with():
+    """A job's spec is stored as JSON and validated again when it runs or resumes: sessile specs stored before the
+    kind had tension_model were potential runs and stay so; specs stored now carry the key."""
+    stored = json.loads(load_case(CASES / "sessile_drop_2d.yaml").model_dump_json())
+    assert stored["tension_model"] is None
+    assert validate_stored_case(stored).tension_method() == "surface_pressure"
+    del stored["tension_model"]
+    assert validate_stored_case(stored).tension_method() == "potential"
+    droplet = json.loads(load_case(CASES / "droplet_2d.yaml").model_dump_json())
+    assert validate_stored_case(droplet).tension_method() == "surface_pressure"
+
