@@ -161,13 +161,27 @@ def test_laplace_pressure_3d_within_10_percent(run_case):
     assert abs(m["laplace_pressure_pa"] - m["laplace_pressure_analytic_pa"]) <= 0.10 * m["laplace_pressure_analytic_pa"]
 
 
-@pytest.mark.xfail(strict=True, reason="measured: 78.5 deg at Young 90 deg (the top settles flatter than a cap); with "
-                   "the pair potential the drop beads up and leaves the plate (docs/wettability.md)")
-def test_sessile_drop_3d_angle_within_5_degrees(run_case):
-    process, summary, _ = run_case(CASES / "sessile_drop_3d.yaml")
+def _sessile_3d(run_case, *overrides):
+    process, summary, _ = run_case(CASES / "sessile_drop_3d.yaml", *overrides)
     assert process.returncode == 0, process.stderr
     m = summary["metrics"]
-    assert abs(m["contact_angle_deg"] - m["young_angle_deg"]) <= 5.0
+    return m["contact_angle_deg"], m["young_angle_deg"]
+
+
+def test_sessile_drop_3d_angle_within_5_degrees(run_case):
+    """The issue's one 3D angle: Young 60 deg (gamma^s = gamma^sl + gamma^l / 2) on the shipped 3D drop, which
+    spreads to it from the hemisphere (measured 60.7 deg; at 90 and 120 deg see the next test and
+    docs/wettability.md)."""
+    angle, young = _sessile_3d(run_case, "solid.surface_energy=0.0154", "plate_width=3.6e-3")
+    assert young == pytest.approx(60.0, abs=0.01)
+    assert abs(angle - young) <= 5.0
+
+
+@pytest.mark.xfail(strict=True, reason="measured: 78.5 deg at Young 90 deg (the top settles flatter than a cap; "
+                   "85.5 deg at Young 120); with the pair potential the drop leaves the plate (docs/wettability.md)")
+def test_sessile_drop_3d_holds_a_right_angle(run_case):
+    angle, young = _sessile_3d(run_case)
+    assert abs(angle - young) <= 5.0
 
 
 def test_a_drop_at_rest_stays_at_rest(run_case):
