@@ -32,7 +32,7 @@ import numpy as np
 from numba import njit, prange
 
 from engine.kernels.neighbours import pair_offset
-from engine.terms.surface_curvature import _solve_in_place, _tangents, fit_point
+from engine.terms.surface_curvature import _solve_in_place, fit_point, fitted_mean, tangents
 
 SITE_HEIGHT = 1.0     # a contact-line site is less than this many l0 above a wall's surface
 EDGE_REACH = 1.5      # ... and has a dry wall particle within this many l0
@@ -92,22 +92,10 @@ def contact_line_forces(pos, period, start, index, surface, edge, is_wall, wall_
         nx, ny, nz = normals[i, 0], normals[i, 1], normals[i, 2]
         if nx == 0.0 and ny == 0.0 and nz == 0.0:
             continue
-        if dim == 2:
-            t1x, t1y, t1z, t2x, t2y, t2z = -ny, nx, 0.0, 0.0, 0.0, 0.0
-        else:
-            t1x, t1y, t1z, t2x, t2y, t2z = _tangents(nx, ny, nz)
+        t1x, t1y, t1z, t2x, t2y, t2z = tangents(dim, nx, ny, nz)
         # the surface through the surface particles around i, in units of the radius: a plane h = a + b u (+ c v)
         # bent by the curvature of the surface nearby (a fit of its own would rest on too few points at an edge)
-        bend = 0.0
-        weights = 0.0
-        for m in range(start[i], start[i + 1]):
-            j = index[m]
-            if surface[j] and not np.isnan(kappa[j]):
-                r = pair_offset(pos, i, j, period)[3]
-                if r < radius:
-                    w = (1.0 - r / radius) ** 2
-                    bend += w * kappa[j]
-                    weights += w
+        bend, weights = fitted_mean(pos, period, start, index, i, surface, kappa, radius)
         bend = -bend / weights * radius / (dim - 1) if weights > 0.0 else 0.0   # h_uu = h_vv, in units of 1/radius
         a = np.zeros((size, size))
         b = np.zeros(size)

@@ -82,8 +82,16 @@ def _solve_in_place(a, b, size):
 
 
 @njit(cache=True)
-def _tangents(nx, ny, nz):
-    """Two unit tangents orthogonal to the unit normal (n, t1, t2 right-handed)."""
+def tangents(dim, nx, ny, nz):
+    """Unit tangents (t1, t2) of the unit normal: in 2D t1 = n turned by 90 deg and t2 = 0; in 3D both
+    orthogonal to n, (n, t1, t2) right-handed."""
+    if dim == 2:
+        return -ny, nx, 0.0, 0.0, 0.0, 0.0
+    return _tangents_3d(nx, ny, nz)
+
+
+@njit(cache=True)
+def _tangents_3d(nx, ny, nz):
     if abs(nx) < 0.9:
         ex, ey, ez = 1.0, 0.0, 0.0
     else:
@@ -125,10 +133,7 @@ def surface_curvature(pos, period, start, index, surface, normals, radius, large
         if nx == 0.0 and ny == 0.0 and nz == 0.0:
             kappa[i] = np.nan       # no normal (no neighbours, or perfectly balanced ones): filled in like no fit
             continue
-        if dim == 2:
-            t1x, t1y, t1z, t2x, t2y, t2z = -ny, nx, 0.0, 0.0, 0.0, 0.0
-        else:
-            t1x, t1y, t1z, t2x, t2y, t2z = _tangents(nx, ny, nz)
+        t1x, t1y, t1z, t2x, t2y, t2z = tangents(dim, nx, ny, nz)
         a = np.zeros((size, size))
         b = np.zeros(size)
         basis = np.zeros(size)
@@ -181,17 +186,25 @@ def fill_unfitted(pos, period, start, index, surface, value, radius):
         if not np.isnan(value[i]):
             out[i] = value[i]
             continue
-        total = weights = 0.0
-        for m in range(start[i], start[i + 1]):
-            j = index[m]
-            if not surface[j] or np.isnan(value[j]):
-                continue
-            r = pair_offset(pos, i, j, period)[3]
-            if r >= radius:
-                continue
-            w = (1.0 - r / radius) ** 2
-            total += w * value[j]
-            weights += w
+        total, weights = fitted_mean(pos, period, start, index, i, surface, value, radius)
         if weights > 0.0:
             out[i] = total / weights
     return out
+
+
+@njit(cache=True, inline="always")
+def fitted_mean(pos, period, start, index, i, surface, value, radius):
+    """(sum w value_j, sum w) over the surface neighbours of i within ``radius`` whose value is a number, with
+    w = (1 - r/radius)^2."""
+    total = weights = 0.0
+    for m in range(start[i], start[i + 1]):
+        j = index[m]
+        if not surface[j] or np.isnan(value[j]):
+            continue
+        r = pair_offset(pos, i, j, period)[3]
+        if r >= radius:
+            continue
+        w = (1.0 - r / radius) ** 2
+        total += w * value[j]
+        weights += w
+    return total, weights
