@@ -111,7 +111,9 @@ class Simulation:
         # A wall thinner than the kernel (the catheter) has liquid on one side and nothing, or other liquid, on
         # the other: its particles (``thin_wall``) are never a free surface and their density source is only
         # ever positive, so a dry side neither pins P = 0 beside the bore nor sucks liquid through the wall,
-        # while liquid pressed against a wet side still raises the wall's pressure.
+        # while liquid pressed against a wet side still raises the wall's pressure. That one pressure stands for both
+        # faces, so the liquid feels it at most at its own pressure (``gradient``'s cap): the bore's would otherwise
+        # push a hanging drop off the tip (docs/catheter.md).
         self.thin_walls = tube is not None
         pair_filter = None if tube is None else \
             (lambda pos, start, index: tube.filter_pairs(pos, start, index, self.particles.kind))
@@ -291,7 +293,7 @@ class Simulation:
         pushing = self.in_equation & ~(self.surface & (p.kind == WALL)) if self.walls_one_sided else self.in_equation
         accel = gradient(p.position, nl.period, nl.start, nl.index, p.pressure, fluid, pushing,
                          self.re_grad, self.n0_grad, numerics.gradient == "corrected",
-                         self.surface & self.surface_pressure)
+                         self.surface & self.surface_pressure, self.thin_wall)
         correction = -dt * accel[fluid] / self.density[fluid, None]
         p.velocity[fluid] += correction
         p.position[fluid] += dt * correction

@@ -40,10 +40,14 @@ def _solve_symmetric(dim, a00, a01, a02, a11, a12, a22, b0, b1, b2, smallest=COR
 
 
 @njit(cache=True, parallel=True)
-def gradient(pos, period, start, index, field, rows, include, re, n0, corrected, own_reference):
+def gradient(pos, period, start, index, field, rows, include, re, n0, corrected, own_reference, capped):
     """<grad phi>_i = (d/n0) sum (phi_j - phi^_i) r_ij w / r^2, phi^_i the local minimum, or phi_i itself where
     ``own_reference`` is set (surface particles that hold a Young-Laplace pressure: a surface particle of high
     curvature is then pushed inwards by its own pressure; engine/terms/surface_curvature.py).
+
+    A ``capped`` neighbour (a particle of a wall thinner than the kernel) enters with at most phi_i: its one value
+    stands for both of its faces, and the liquid on one face must not feel the pressure of the other (the bore's,
+    pushing a hanging drop off a catheter's tip; docs/catheter.md).
 
     With ``corrected`` the sum is pre-multiplied by the inverse of (d/n0) sum w r(x)r/r^2
     (Khayyer & Gotoh 2011, PHYSICS 1.8e); where that matrix is near singular (surfaces) the
@@ -73,7 +77,8 @@ def gradient(pos, period, start, index, field, rows, include, re, n0, corrected,
             if w == 0.0:
                 continue
             c = w / (r * r)
-            f = (field[j] - lowest) * c
+            value = min(field[j], field[i]) if capped[j] else field[j]
+            f = (value - lowest) * c
             g0 += f * dx
             g1 += f * dy
             g2 += f * dz

@@ -2,8 +2,8 @@
 time one separates from the liquid attached to the tube.
 
 Two liquid particles are connected when they are closer than ``LINK`` spacings (the lattice's diagonal
-neighbours are 1.41 l0 apart; a neck thinner than that has broken). A cluster with liquid above the tip's
-plane or touching the tip's face is attached. Any other cluster that stays apart for ``CONFIRM``
+neighbours are 1.41 l0 apart; a neck thinner than that has broken). A cluster with liquid within that
+distance of the tube (in the bore, on the tip's face or the outer wall) is attached. Any other cluster that stays apart for ``CONFIRM``
 consecutive steps (a neck that breaks for a step and closes again is not a drop) is reported once, at the
 time it first came apart, as a ``detachment`` (at least ``drop_min_particles``) or a ``satellite``; liquid
 that rejoins the attached liquid (a satellite caught again) may be part of a later drop. Each event
@@ -13,8 +13,8 @@ tube's outer wall. Events go to every observer as they happen (the result file's
 CLI), and to the summary's metrics.
 
 With ``reduced_gravity`` nothing but the drop itself is simulated, so a drop that has fallen a neighbour
-cutoff clear of the attached liquid, or has come within one of the region's floor, is removed: it can no
-longer act on anything (its particles stay in the mass balance).
+cutoff clear of the attached liquid, or has come within one of the region's floor or sides (a satellite
+flung sideways), is removed: it can no longer act on anything (its particles stay in the mass balance).
 """
 import math
 
@@ -139,11 +139,12 @@ class DetachmentProbe(Observer):
             self._remove_fallen(sim, labels, attached)
 
     def _touching_the_tube(self, sim):
-        """Particles above the tip's plane, or within LINK spacings of the tip's face."""
+        """Particles within LINK spacings of the tube: in the bore, or against its tip face or outer wall (liquid
+        above the tip's plane away from the tube, a satellite flung upwards, is not attached)."""
         p, tube, reach = sim.particles, sim.scene.tube, LINK * sim.l0
         z = p.position[:, -1]
         rho = np.sqrt((p.position[:, :-1] ** 2).sum(axis=1))
-        return (z > tube.tip) | ((z > tube.tip - reach) & (rho < tube.outer + reach))
+        return (z > tube.tip - reach) & (rho < tube.outer + reach)
 
     def _report(self, sim, rows, time):
         p, d = sim.particles, sim.dimension
@@ -166,7 +167,8 @@ class DetachmentProbe(Observer):
             sim.request_stop(f"stopped after {wanted} detached drop{'s' if wanted > 1 else ''} (stop_after_drops)")
 
     def _remove_fallen(self, sim, labels, attached):
-        """Remove detached drops a neighbour cutoff below all attached liquid, or within one of the floor."""
+        """Remove detached drops a neighbour cutoff below all attached liquid, or within one of the floor or
+        the sides."""
         if not self.falling:
             return
         p = sim.particles
@@ -174,6 +176,7 @@ class DetachmentProbe(Observer):
         lowest = p.position[attached_rows, -1].min() if attached_rows.any() else math.inf
         clearance = sim.neighbours.cutoff
         floor = sim.scene.lower[-1] + clearance
+        inner_lower, inner_upper = sim.scene.lower[:-1] + clearance, sim.scene.upper[:-1] - clearance
         remove = np.zeros(p.count, dtype=bool)
         still = []
         for ids in self.falling:
@@ -181,7 +184,8 @@ class DetachmentProbe(Observer):
             if not rows.any():
                 continue
             top = p.position[rows, -1].max()
-            if top < lowest - clearance or p.position[rows, -1].min() < floor:
+            sideways = (p.position[rows, :-1] < inner_lower).any() or (p.position[rows, :-1] > inner_upper).any()
+            if top < lowest - clearance or p.position[rows, -1].min() < floor or sideways:
                 remove |= rows
             else:
                 still.append(ids)

@@ -165,6 +165,24 @@ def young_angle_deg(solid_energy, liquid_energy, solid_liquid_energy):
     return math.degrees(math.acos(min(1.0, max(-1.0, cos_theta))))
 
 
+def surface_pressure_checks(case, ambient_particles: bool, without_ambient: str):
+    """Refuse what cannot go with tension_model = 'surface_pressure' (a case that uses the potential passes)."""
+    if case.tension_method() != "surface_pressure":
+        return
+    if ambient_particles:
+        raise ValueError(f"tension_model = 'surface_pressure' acts on a free surface: {without_ambient}, or use "
+                         "tension_model = 'potential' for a drop in an ambient liquid")
+    if case.numerics.pressure.negative == "clamp":
+        raise ValueError("numerics.pressure.negative = 'clamp' cannot go with tension_model = 'surface_pressure': "
+                         "a concave surface holds a negative pressure, and clamping beside it tears the drop "
+                         "apart (docs/wettability.md); leave it out or set 'keep'")
+    wettability = getattr(case, "wettability", None)
+    if wettability is not None and wettability.model == "paper":
+        raise ValueError("wettability.model = 'paper' carries the liquid's own tension (eqs 9-20), so it cannot "
+                         "go with tension_model = 'surface_pressure': use tension_model = 'potential' or leave "
+                         "it out")
+
+
 class DropCaseBase(CaseBase):
     """A drop of ``liquid`` with interfacial tension, in vacuum (a free surface) or in an ambient liquid."""
     gravity: float = quantity(0.0, unit="m/s^2", description="Gravitational acceleration, along -y (2D) or -z (3D)",
@@ -203,20 +221,7 @@ class DropCaseBase(CaseBase):
 
     @model_validator(mode="after")
     def _surface_pressure_needs_a_free_surface(self):
-        if self.tension_method() != "surface_pressure":
-            return self
-        if self.ambient is not None:
-            raise ValueError("tension_model = 'surface_pressure' acts on a free surface: leave ambient out, or use "
-                             "tension_model = 'potential' for a drop in an ambient liquid")
-        if self.numerics.pressure.negative == "clamp":
-            raise ValueError("numerics.pressure.negative = 'clamp' cannot go with tension_model = 'surface_pressure': "
-                             "a concave surface holds a negative pressure, and clamping beside it tears the drop "
-                             "apart (docs/wettability.md); leave it out or set 'keep'")
-        wettability = getattr(self, "wettability", None)
-        if wettability is not None and wettability.model == "paper":
-            raise ValueError("wettability.model = 'paper' carries the liquid's own tension (eqs 9-20), so it cannot "
-                             "go with tension_model = 'surface_pressure': use tension_model = 'potential' or leave "
-                             "it out")
+        surface_pressure_checks(self, self.ambient is not None, "leave ambient out")
         return self
 
     def tension(self) -> float:
@@ -424,7 +429,23 @@ class CatheterInjectionCase(CaseBase):
                                               "above the tip, with particles; default half the tube length",
                                               gt=0.0, le=0.1)
 
+    tension_model: Literal["potential", "surface_pressure"] = Field(
+        "potential", description="How the tension acts (as for the drop kinds): potential, the inter-particle "
+        "potential of PHYSICS 3 with the tube joining it through the wettability model, or surface_pressure, the "
+        "Young-Laplace jump sigma kappa held by the free surface, with the tube acting through the unbalanced Young "
+        "force on the contact line (reduced_gravity only, as it needs a free surface). Measured: it holds a pre-filled "
+        "drop to 0.78-0.91 times Tate's volume, where the potential lets it fall, but a growing drop climbs the tube "
+        "and is not stable yet (docs/catheter.md).")
+
     has_tension: ClassVar[bool] = True
+
+    def tension_method(self) -> str:
+        return self.tension_model
+
+    @model_validator(mode="after")
+    def _surface_pressure_needs_a_free_surface(self):
+        surface_pressure_checks(self, self.ambient_model == "particles", "use ambient_model = 'reduced_gravity'")
+        return self
 
     def tension(self) -> float:
         """sigma (N/m) of the drop's surface against the ambient."""

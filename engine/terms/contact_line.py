@@ -15,8 +15,10 @@ balance at the contact line: what the sessile-drop tests check with it is that t
 not that Young's law emerges from a molecular-like balance as with the pair potential (docs/wettability.md).
 With the ``contact_angle`` wettability model the adhesion tension is sigma cos(theta_input) instead.
 
-- Sites: liquid particles less than one spacing above a wall's surface with a dry wall particle (a wall particle
-  on the free surface) within 1.5 l0: the edge of the wetted wall, under an overhang too.
+- Sites: liquid particles less than one spacing above a wall's surface, in front of it, with a dry wall particle
+  (no liquid over it) of that same surface within 1.5 l0: the edge of the wetted wall, under an overhang too. At
+  an edge of the solid (a tube's tip) the wall does not run on beside the liquid, so no site there pulls the
+  liquid round it: the contact line is free to take any angle at an edge, as Gibbs' criterion has it.
 - The angle at a site: the plane fitted through the surface particles around it, bent by the curvature of the
   surface nearby (a quadric of its own would rest on two or three points at an edge), followed down to the wall's
   surface plane.
@@ -37,6 +39,8 @@ from engine.terms.surface_curvature import _solve_in_place, fit_point, fitted_me
 SITE_HEIGHT = 1.0     # a contact-line site is less than this many l0 above a wall's surface
 EDGE_REACH = 1.5      # ... and has a dry wall particle within this many l0
 SPREAD = 2.1          # a site's force is shared by the liquid within this many l0 of it
+FRONT = 0.5           # a site lies in front of its wall's surface: less than this many l0 behind it
+SAME_FACE = 0.9       # ... and a dry wall particle beside it has a normal this close to that surface's (cosine)
 
 
 @njit(cache=True)
@@ -59,12 +63,15 @@ def _root_towards_wall(c0, c1, c2):
 
 
 @njit(cache=True, parallel=True)
-def contact_line_forces(pos, period, start, index, surface, edge, is_wall, wall_normal, wall_depth, normals, kappa,
-                        radius, l0, sigma, adhesion_tension):
+def contact_line_forces(pos, period, start, index, surface, edge, is_wall, faces, face_depth, face_dry, reaches,
+                        normals, kappa, radius, l0, sigma, adhesion_tension):
     """Force per unit length of contact line (N/m, along the wall, out from the liquid) at every site among the
     ``edge`` particles, zero elsewhere, and the cosine of the angle measured there (NaN where it is not a site).
-    ``surface`` marks the free-surface liquid particles that the fit passes through; ``kappa`` is their fitted
-    curvature (1/m, NaN where unfitted)."""
+    Each wall particle has up to two surfaces: ``faces`` (N, 2, 3; inward normals, zero for none), its depth behind
+    them ``face_depth`` (N, 2; m) and whether no liquid is over them ``face_dry`` (N, 2). ``reaches[i, f]`` says
+    whether liquid particle i lies over the extent of a face f at all (below a tube's bore it does not lie over the
+    tip face, though in front of its plane). ``surface`` marks the free-surface liquid particles that the fit
+    passes through; ``kappa`` is their fitted curvature (1/m, NaN where unfitted)."""
     n, dim = pos.shape
     force = np.zeros((n, 3))
     cosine = np.full(n, np.nan)
@@ -72,22 +79,33 @@ def contact_line_forces(pos, period, start, index, surface, edge, is_wall, wall_
     for i in prange(n):
         if not edge[i]:
             continue
-        # the nearest wall particle, and the particle's height above that wall's surface
-        nearest, nearest_r = -1, min((SITE_HEIGHT + 1.0) * l0, radius)     # within the fit's (listed) reach
+        # the nearest wall surface the particle is in front of (a wall particle may lie on two, at a tube's tip),
+        # and the particle's height above it
+        nearest, face, nearest_r = -1, 0, min((SITE_HEIGHT + 1.0) * l0, radius)     # within the fit's reach
+        height = 0.0
         for m in range(start[i], start[i + 1]):
             j = index[m]
-            if is_wall[j]:
-                r = pair_offset(pos, i, j, period)[3]
-                if r < nearest_r:
-                    nearest, nearest_r = j, r
-        if nearest < 0:
+            if not is_wall[j]:
+                continue
+            ox, oy, oz, r = pair_offset(pos, i, j, period)     # from i to the wall particle
+            for f in range(2):
+                above = -(ox * faces[j, f, 0] + oy * faces[j, f, 1] + oz * faces[j, f, 2]) - face_depth[j, f]
+                if r < nearest_r and reaches[i, f] and above > -FRONT * l0 and \
+                        (faces[j, f, 0] != 0.0 or faces[j, f, 1] != 0.0 or faces[j, f, 2] != 0.0):
+                    nearest, face, nearest_r, height = j, f, r, above
+        if nearest < 0 or height >= SITE_HEIGHT * l0:
             continue
-        wx = wall_normal[nearest, 0]
-        wy = wall_normal[nearest, 1]
-        wz = wall_normal[nearest, 2] if dim == 3 else 0.0
-        ox, oy, oz, _ = pair_offset(pos, nearest, i, period)       # from the wall particle to i
-        height = ox * wx + oy * wy + oz * wz - wall_depth[nearest]
-        if height >= SITE_HEIGHT * l0:
+        wx, wy, wz = faces[nearest, face, 0], faces[nearest, face, 1], faces[nearest, face, 2]
+        # the wall must run on dry beside the site on that same surface (not round an edge of the solid)
+        same_face = False
+        for m in range(start[i], start[i + 1]):
+            j = index[m]
+            if not is_wall[j] or pair_offset(pos, i, j, period)[3] >= EDGE_REACH * l0:
+                continue
+            for f in range(2):
+                if face_dry[j, f] and faces[j, f, 0] * wx + faces[j, f, 1] * wy + faces[j, f, 2] * wz > SAME_FACE:
+                    same_face = True
+        if not same_face:
             continue
         nx, ny, nz = normals[i, 0], normals[i, 1], normals[i, 2]
         if nx == 0.0 and ny == 0.0 and nz == 0.0:
@@ -202,8 +220,36 @@ def spread_line_force(pos, period, start, index, force, is_fluid, density, l0, r
 
 
 @njit(cache=True, parallel=True)
+def dry_faces(pos, period, start, index, wetting, rows, faces, face_depth, l0):
+    """For the wall particles in ``rows`` (others: False) and each of their faces, True where no liquid particle
+    within EDGE_REACH l0 lies in front of that face's surface: a thin wall, wet on one face and dry on the other,
+    or a tube's tip row, wet below and dry on the outer side. ``wetting[k, f]``: liquid particle k can wet face f
+    (liquid below a tube's tip lies in front of the plane of its outer wall, but not over it)."""
+    n = pos.shape[0]
+    dry = np.zeros((n, 2), dtype=np.bool_)
+    for j in prange(n):
+        if not rows[j]:
+            continue
+        for f in range(2):
+            if faces[j, f, 0] == 0.0 and faces[j, f, 1] == 0.0 and faces[j, f, 2] == 0.0:
+                continue
+            wet = False
+            for m in range(start[j], start[j + 1]):
+                k = index[m]
+                if not wetting[k, f]:
+                    continue
+                ox, oy, oz, r = pair_offset(pos, j, k, period)     # from the wall particle to k
+                if r < EDGE_REACH * l0 and ox * faces[j, f, 0] + oy * faces[j, f, 1] + oz * faces[j, f, 2] - \
+                        face_depth[j, f] > -FRONT * l0:
+                    wet = True
+                    break
+            dry[j, f] = not wet
+    return dry
+
+
+@njit(cache=True, parallel=True)
 def contact_line_edge(pos, period, start, index, is_fluid, dry_wall, l0):
-    """Liquid particles with a dry wall particle (a wall particle on the free surface) within EDGE_REACH l0: the
+    """Liquid particles with a dry wall particle (one with a dry face) within EDGE_REACH l0: the
     edge of the wetted wall, whatever the angle (under an overhang the edge need not be a free-surface particle)."""
     n = pos.shape[0]
     edge = np.zeros(n, dtype=np.bool_)

@@ -12,7 +12,7 @@ import numpy as np
 
 from engine.particles import FLUID, INFLOW, WALL
 from engine.spec.cases import wall_layers
-from engine.terms.contact_line import SPREAD, contact_line_edge, contact_line_forces, spread_line_force
+from engine.terms.contact_line import SPREAD, contact_line_edge, contact_line_forces, dry_faces, spread_line_force
 from engine.terms.interfacial_tension import potential_acceleration
 from engine.terms.surface_curvature import fill_unfitted, outward_normals, surface_curvature
 from engine.terms.wettability import flat_surface_sums, option_codes, paper_acceleration, pair_coefficients
@@ -86,17 +86,51 @@ class SurfaceForces:
         p, nl = sim.particles, neighbours
         surface = sim.surface & sim.is_fluid
         is_wall = p.kind == WALL
-        edge = contact_line_edge(p.position, nl.period, nl.start, nl.index, sim.is_fluid, sim.surface & is_wall,
+        faces, face_depth, face_dry, reaches = self.contact_faces(sim, neighbours)
+        edge = contact_line_edge(p.position, nl.period, nl.start, nl.index, sim.is_fluid, face_dry.any(axis=1),
                                  self.l0)
         normals = outward_normals(p.position, nl.period, nl.start, nl.index, surface | edge, sim.in_equation,
                                   self.re_normal)
         kappa = surface_curvature(p.position, nl.period, nl.start, nl.index, surface, normals, self.curvature_radius,
                                   (self.dimension - 1) / self.l0)
         force, self.contact_cosine = contact_line_forces(
-            p.position, nl.period, nl.start, nl.index, surface, edge, is_wall, _padded(p.wall_normal), p.wall_depth,
+            p.position, nl.period, nl.start, nl.index, surface, edge, is_wall, faces, face_depth, face_dry, reaches,
             normals, kappa, self.curvature_radius, self.l0, self.sigma, self.adhesion_tension)
         return spread_line_force(p.position, nl.period, nl.start, nl.index, force, sim.is_fluid, sim.density, self.l0,
                                  min(SPREAD * self.l0, self.curvature_radius))
+
+    def contact_faces(self, sim, neighbours):
+        """The wall surfaces a contact line can run on: each wall particle's own (its no-slip normal and depth),
+        and for a tube's lowest row also the tip face; whether each is dry; and which liquid particles lie over
+        each kind of face. A plate's particle is dry where it is on the free surface; a thin wall is never a free
+        surface (engine/simulate.py), so its faces are dry where no liquid lies in front of them."""
+        p, d, l0 = sim.particles, self.dimension, self.l0
+        n = p.count
+        faces, depth = np.zeros((n, 2, 3)), np.zeros((n, 2))
+        faces[:, 0, :d] = p.wall_normal
+        depth[:, 0] = p.wall_depth
+        dry = np.zeros((n, 2), dtype=bool)
+        dry[:, 0] = sim.surface & (p.kind == WALL)
+        reaches = np.ones((n, 2), dtype=bool)
+        tube = sim.scene.tube
+        if tube is not None:
+            height = p.position[:, -1] - tube.tip
+            rho = np.sqrt((p.position[:, :-1] ** 2).sum(axis=1))
+            tip_row = sim.thin_wall & (height < l0)
+            faces[tip_row, 1, d - 1] = -1.0         # the second face is the tip's, the first a side (bore or outer)
+            depth[tip_row, 1] = height[tip_row]
+            faces[tip_row & (p.wall_normal[:, -1] < -0.5), 0] = 0.0   # its own surface is the tip's: no side
+            margin = 0.25 * l0      # the tube's faces end at its radii, less the staircase's roughness
+            under_tip_face = (rho > tube.inner - margin) & (rho < tube.outer + margin)
+            # a side face is wetted by liquid beside it, but the outer one is reached by a contact line down to a
+            # spacing below the tip: that is where the line leaves the rim for the outer wall
+            wetting = np.column_stack([sim.is_fluid & (height > 0.0), sim.is_fluid & under_tip_face])
+            reaches = np.column_stack([(height > 0.0) | ((height > -l0) & (rho > tube.outer - margin)),
+                                       under_tip_face])
+            thin = dry_faces(p.position, neighbours.period, neighbours.start, neighbours.index, wetting,
+                             sim.thin_wall, faces, depth, l0)
+            dry[sim.thin_wall] = thin[sim.thin_wall]
+        return faces, depth, dry, reaches
 
     def held_pressure(self, sim, neighbours):
         """The pressure (Pa) that the free-surface liquid particles hold in the PPE: sigma kappa (Young-Laplace),

@@ -122,3 +122,42 @@ def test_a_catheter_summary_carries_both_tate_volumes(run_case):
     m = summary["metrics"]
     assert m["tate_volume_m3"] == pytest.approx(2.934e-9, rel=1e-3)
     assert m["harkins_brown_volume_m3"] == pytest.approx(2.01e-9, rel=5e-3)
+
+
+def test_with_the_surface_pressure_the_tube_meets_the_liquid_at_a_contact_line_on_the_rim():
+    """The contact line on a thin wall (engine/terms/surface_forces.py ``contact_faces``): a face of the tube is dry
+    where no liquid lies in front of it (the outer wall above the pre-fill), wet where it does (the bore), whatever
+    lies on its other face; the lowest row also has the tip face. The only sites of the hanging pre-fill are where
+    its surface leaves the outer rim, none under the tip face or the bore."""
+    case = load_case(CASES / "catheter_planar_2d.yaml", ["tension_model=surface_pressure"])
+    sim = Simulation(case, build_scene(case))
+    for _ in range(3):
+        sim.begin_step()
+        sim.step(sim.dt_towards(1.0))
+    p, l0, tube = sim.particles, case.numerics.l0, sim.scene.tube
+    faces, _, dry, _ = sim.surface_forces.contact_faces(sim, sim.neighbours)
+    x, z = p.position[:, 0], p.position[:, 1]
+    above = sim.thin_wall & (z > 3 * l0) & (z < tube.top - 2 * case.inflow_depth())
+    outer_layer = above & (np.abs(x) > tube.outer - l0)
+    bore_layer = above & (np.abs(x) < tube.inner + l0)
+    assert outer_layer.sum() >= 20 and bore_layer.sum() >= 20
+    assert dry[outer_layer, 0].all() and not dry[bore_layer, 0].any()
+    tip_row = sim.thin_wall & (z < l0)
+    assert (faces[tip_row, 1, 1] == -1.0).all() and not dry[tip_row, 1].any()     # the pre-fill covers the tip
+    sites = np.isfinite(sim.surface_forces.contact_cosine)
+    assert sites.any()
+    assert (np.abs(x[sites]) > tube.outer).all() and (np.abs(z[sites]) < l0).all()
+
+
+def test_liquid_flung_above_the_tips_plane_away_from_the_tube_is_detached(tmp_path):
+    """Liquid is attached only where it touches the tube: a cluster above the tip's plane beside the tube is not."""
+    case = load_case(CASES / "catheter_planar_2d.yaml", ["numerics.end_time=0.01", "numerics.output_interval=0.005"])
+    scene = build_scene(case)
+    p, l0 = scene.particles, case.numerics.l0
+    cap = (p.kind == 0) & (p.position[:, -1] < -0.5 * case.tube.outer_diameter)
+    p.position[cap, 0] += 3.0e-3
+    p.position[cap, -1] += 3.0e-3 - p.position[cap, -1].min()      # beside the tube, above the tip's plane
+    sim = Simulation(case, scene)
+    probe, events = DetachmentProbe(case), Events()
+    assert sim.run([probe, events]) == "completed"
+    assert [e["kind"] for e in events.seen] == ["detachment"] and events.seen[0]["particles"] == int(cap.sum())

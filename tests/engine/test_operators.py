@@ -59,8 +59,9 @@ def test_gradient_of_a_linear_field_is_exact_on_the_lattice(dim, re_l0):
     nl = neighbours(pos, re)
     rows = interior(pos, re)
     n0 = lattice_reference(dim, re_l0)[0]
-    out = gradient(pos, nl.period, nl.start, nl.index, field, rows, np.ones(len(pos), bool), re, n0, False,
-                   np.zeros(len(pos), bool))
+    nowhere = np.zeros(len(pos), bool)
+    out = gradient(pos, nl.period, nl.start, nl.index, field, rows, np.ones(len(pos), bool), re, n0, False, nowhere,
+                   nowhere)
     assert np.allclose(out[rows], slope, rtol=1e-10)
 
 
@@ -76,11 +77,38 @@ def test_corrected_gradient_is_exact_on_the_lattice_and_differs_off_it(dim):
         rows = interior(pos, re)
         args = (pos, nl.period, nl.start, nl.index, pos @ slope, rows, np.ones(len(pos), bool), re, n0)
         nowhere = np.zeros(len(pos), bool)
-        plain, corrected = gradient(*args, False, nowhere), gradient(*args, True, nowhere)
+        plain, corrected = gradient(*args, False, nowhere, nowhere), gradient(*args, True, nowhere, nowhere)
         if jitter == 0.0:
             assert np.allclose(corrected[rows], slope, rtol=1e-10) and np.allclose(plain[rows], slope, rtol=1e-10)
         else:
             assert not np.allclose(corrected[rows], plain[rows])
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_a_thin_wall_pushes_with_at_most_the_pressure_of_the_liquid_it_meets(dim):
+    """A capped neighbour (a thin wall's particle, whose one pressure stands for both of its faces) enters the
+    gradient with min(P_j, P_i): a wall at the bore's higher pressure pushes a particle like a wall at the
+    particle's own, while a wall at a lower pressure enters as it is."""
+    re = 2.1 * L0
+    pos = lattice(dim, 7)
+    centre = np.argmin(np.abs(pos - 3 * L0).sum(axis=1))
+    beside = np.argmin(np.abs(pos - (pos[centre] + np.r_[np.zeros(dim - 1), L0])).sum(axis=1))
+    nl = neighbours(pos, re)
+    rows = np.zeros(len(pos), bool)
+    rows[centre] = True
+    capped = np.zeros(len(pos), bool)
+    capped[beside] = True
+    n0 = lattice_reference(dim, 2.1)[0]
+    nowhere = np.zeros(len(pos), bool)
+
+    def pushed(p_beside, cap):
+        pressure = np.full(len(pos), 10.0)
+        pressure[beside] = p_beside
+        return gradient(pos, nl.period, nl.start, nl.index, pressure, rows, np.ones(len(pos), bool), re, n0, False,
+                        nowhere, cap)[centre]
+    assert pushed(500.0, nowhere)[-1] > 0.0                                          # uncapped: pushed down hard
+    assert np.allclose(pushed(500.0, capped), pushed(10.0, nowhere), atol=1e-12)     # capped at the own pressure
+    assert np.allclose(pushed(4.0, capped), pushed(4.0, nowhere))                    # a lower one is not capped
 
 
 @pytest.mark.parametrize("dim,re_l0", [(2, 2.1), (2, 3.1), (3, 2.1), (3, 3.1)])

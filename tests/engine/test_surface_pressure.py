@@ -82,7 +82,8 @@ def test_a_surface_particle_is_pushed_by_its_own_pressure(dim):
     rows[top] = True
     own = rows.copy()
     args = (pos, nl.period, nl.start, nl.index, pressure, rows, np.ones(len(pos), bool), 2.1 * L0, 1.0, True)
-    pushed, plain = gradient(*args, own), gradient(*args, np.zeros(len(pos), bool))
+    nowhere = np.zeros(len(pos), bool)
+    pushed, plain = gradient(*args, own, nowhere), gradient(*args, nowhere, nowhere)
     assert np.all(plain[top] == 0.0)
     assert pushed[top, -1] > 0.0 and np.abs(pushed[top, :-1]).max() < 1e-9 * abs(pushed[top, -1])   # -grad P: down
 
@@ -161,16 +162,17 @@ def test_surface_pressure_is_the_default_in_vacuum_and_needs_negative_pressures(
     assert load_case(CASES / "sessile_drop_2d.yaml", ["wettability.model=paper"]).tension_method() == "potential"
     with pytest.raises(SpecError, match="wettability.model = 'paper'"):
         load_case(CASES / "sessile_drop_2d.yaml", ["wettability.model=paper", "tension_model=surface_pressure"])
-    # the catheter keeps the potential (its ambient and tube were not tried with the surface pressure)
-    assert load_case(CASES / "catheter_planar_2d.yaml").tension_method() == "potential"
+    # the catheter takes the surface pressure with the reduced-gravity ambient only (it needs a free surface)
+    assert load_case(CASES / "catheter_planar_2d.yaml", ["tension_model=surface_pressure"]).tension_method() == \
+        "surface_pressure"
+    with pytest.raises(SpecError, match="ambient_model = 'reduced_gravity'"):
+        load_case(CASES / "catheter_two_phase_2d.yaml", ["tension_model=surface_pressure"])
     with pytest.raises(SpecError, match="acts on a free surface"):
         load_case(CASES / "droplet_2d.yaml", ["tension_model=surface_pressure", water])
     # a spec that names the clamp (as every spec stored before this model does) keeps the potential
     assert load_case(CASES / "droplet_2d.yaml", ["numerics.pressure.negative=clamp"]).tension_method() == "potential"
     with pytest.raises(SpecError, match="negative = 'clamp'"):
         load_case(CASES / "droplet_2d.yaml", ["tension_model=surface_pressure", "numerics.pressure.negative=clamp"])
-    with pytest.raises(SpecError, match="tension_model"):
-        load_case(CASES / "catheter_planar_2d.yaml", ["tension_model=surface_pressure"])
 
 
 def test_a_stored_sessile_spec_runs_with_the_tension_model_it_was_stored_with():
