@@ -434,7 +434,7 @@ class CatheterInjectionCase(CaseBase):
         "potential of PHYSICS 3 with the tube joining it through the wettability model, or surface_pressure, the "
         "Young-Laplace jump sigma kappa held by the free surface, with the tube acting through the unbalanced Young "
         "force on the contact line (reduced_gravity only, as it needs a free surface). Measured: it holds a pre-filled "
-        "drop to 0.78-0.91 times Tate's volume, where the potential lets it fall, but a growing drop climbs the tube "
+        "drop to 0.78-0.91 times Tate's volume, where the potential holds 0.52-0.78, but a growing drop climbs the tube "
         "and is not stable yet (docs/catheter.md).")
 
     has_tension: ClassVar[bool] = True
