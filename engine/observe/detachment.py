@@ -2,15 +2,15 @@
 time one separates from the liquid attached to the tube.
 
 Two liquid particles are connected when they are closer than ``LINK`` spacings (the lattice's diagonal
-neighbours are 1.41 l0 apart; a neck thinner than that has broken). A cluster with liquid within that
-distance of the tube (in the bore, on the tip's face or the outer wall) is attached. Any other cluster that stays apart for ``CONFIRM``
-consecutive steps (a neck that breaks for a step and closes again is not a drop) is reported once, at the
-time it first came apart, as a ``detachment`` (at least ``drop_min_particles``) or a ``satellite``; liquid
-that rejoins the attached liquid (a satellite caught again) may be part of a later drop. Each event
-carries the simulated time, the volume the particles hold (count x l0^d; in 2D m^2 per metre of depth),
-the centroid, the mean velocity, the equivalent diameter and the contact angle of the liquid left on the
-tube's outer wall. Events go to every observer as they happen (the result file's /events table, the
-CLI), and to the summary's metrics.
+neighbours are 1.41 l0 apart; a neck thinner than that has broken). A cluster with liquid within that distance
+of the tube (in the bore, on the tip's face or the outer wall) is attached. Any other cluster that stays apart
+for ``CONFIRM`` consecutive steps (a neck that breaks for a step and closes again is not a drop) is reported
+once, at the time it first came apart, as a ``detachment`` (at least ``drop_min_particles``) or a
+``satellite``; liquid that rejoins the attached liquid (a satellite caught again) may be part of a later drop.
+Each event carries the simulated time, the volume the particles hold (count x l0^d; in 2D m^2 per metre of
+depth), the centroid, the mean velocity, the equivalent diameter and the contact angle of the liquid left on
+the tube's outer wall. Events go to every observer as they happen (the result file's /events table, the CLI),
+and to the summary's metrics.
 
 With ``reduced_gravity`` nothing but the drop itself is simulated, so a drop that has fallen a neighbour
 cutoff clear of the attached liquid, or has come within one of the region's floor or sides (a satellite

@@ -433,9 +433,9 @@ class CatheterInjectionCase(CaseBase):
         "potential", description="How the tension acts (as for the drop kinds): potential, the inter-particle "
         "potential of PHYSICS 3 with the tube joining it through the wettability model, or surface_pressure, the "
         "Young-Laplace jump sigma kappa held by the free surface, with the tube acting through the unbalanced Young "
-        "force on the contact line (reduced_gravity only, as it needs a free surface). Measured: it holds a pre-filled "
-        "drop to 0.78-0.91 times Tate's volume, where the potential holds 0.52-0.78, but a growing drop climbs the tube "
-        "and is not stable yet (docs/catheter.md).")
+        "force on the contact line (reduced_gravity only, as it needs a free surface). Measured: it holds a "
+        "pre-filled drop to 0.78-0.91 times Tate's volume, where the potential holds 0.52-0.78, but a growing drop "
+        "climbs the tube and is not stable yet (docs/catheter.md).")
 
     has_tension: ClassVar[bool] = True
 
