@@ -9,7 +9,6 @@ benchmark keeps what it measured.
 Writes docs/benchmarks/catheter.json and docs/benchmarks/catheter.png.
 Usage: python benchmarks/catheter.py [--only NAME ...] [--list]
 """
-import json
 import sys
 import time
 from pathlib import Path
@@ -19,7 +18,7 @@ sys.path.insert(0, str(ROOT))
 
 from engine.runner import run_case  # noqa: E402
 from engine.spec import load_case  # noqa: E402
-from named_runs import measure_named_runs  # noqa: E402
+from named_runs import measure_named_runs, write_runs  # noqa: E402
 
 EXPERIMENT_VOLUME_M3, EXPERIMENT_INTERVAL_S = 1.80e-8, 10.48
 OUT = ROOT / "docs" / "benchmarks" / "catheter.json"
@@ -100,20 +99,16 @@ def plot(runs, path):
 
 def save(rows):
     add_errors(rows)
-    OUT.write_text(json.dumps({"machine": {"cores": 2, "note": "shared 2-core machine"},
-                               "experiment": {"volume_m3": EXPERIMENT_VOLUME_M3, "interval_s": EXPERIMENT_INTERVAL_S},
-                               "runs": rows}, indent=1))
+    write_runs(OUT, rows, experiment={"volume_m3": EXPERIMENT_VOLUME_M3, "interval_s": EXPERIMENT_INTERVAL_S})
 
 
 def main():
-    rows = measure_named_runs(
+    measure_named_runs(
         __doc__.splitlines()[0], list(RUNS), lambda name: f"{RUNS[name][0]} {' '.join(RUNS[name][1])}",
         lambda name, workdir: measure(name, *RUNS[name], workdir),
         lambda r: (f"{r['status']} {r['reason']}: {r['drops']} drops, volume {r['mean_drop_volume_m3']}, "
                    f"{r['wall_time_s']:.0f} s wall, {r['steps']} steps"),
-        save, OUT)
-    if rows is not None:
-        plot(rows, OUT.with_suffix(".png"))
+        OUT, plot, save)
 
 
 if __name__ == "__main__":

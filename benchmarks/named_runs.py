@@ -8,10 +8,20 @@ import json
 import tempfile
 
 
-def measure_named_runs(description, names, describe, measure, report, save, out):
-    """Parse the command line, measure the selected runs in a scratch directory and return all rows in ``names``
-    order (None after --list). ``describe(name)`` is the run's settings as text, ``measure(name, workdir)`` its
-    row (with a "name"), ``report(row)`` the line printed after it, ``save(rows)`` writes the JSON file ``out``."""
+MACHINE = {"cores": 2, "note": "shared 2-core machine"}
+
+
+def write_runs(out, rows, **extra):
+    """The benchmark's JSON file: the machine, any ``extra`` entries, and the list of ``runs``."""
+    out.write_text(json.dumps({"machine": MACHINE, **extra, "runs": rows}, indent=1))
+
+
+def measure_named_runs(description, names, describe, measure, report, out, plot, save=None):
+    """Parse the command line, measure the selected runs in a scratch directory, plot all rows in ``names`` order
+    with ``plot(rows, png_path)`` beside ``out`` and return them (None after --list). ``describe(name)`` is the
+    run's settings as text, ``measure(name, workdir)`` its row (with a "name"), ``report(row)`` the line printed
+    after it; ``save(rows)`` writes the JSON file ``out`` (default: :func:`write_runs`)."""
+    save = save or (lambda rows: write_runs(out, rows))
     parser = argparse.ArgumentParser(description=description)
     parser.add_argument("--only", nargs="*", choices=list(names), metavar="NAME",
                         help="names of the runs to (re)measure; the others are kept")
@@ -31,4 +41,6 @@ def measure_named_runs(description, names, describe, measure, report, save, out)
             rows[name] = measure(name, workdir)
             print(f"  {report(rows[name])}", flush=True)
             save([rows[n] for n in names if n in rows])
-    return [rows[n] for n in names if n in rows]
+    rows = [rows[n] for n in names if n in rows]
+    plot(rows, out.with_suffix(".png"))
+    return rows

@@ -11,7 +11,6 @@ inertial capillary step (c2 = 0), the time-step check (docs/catheter.md, "The su
 Writes docs/benchmarks/pendant_hold.json and docs/benchmarks/pendant_hold.png.
 Usage: python benchmarks/pendant_hold.py [--only NAME ...] [--list]
 """
-import json
 import sys
 import time
 from pathlib import Path
@@ -89,17 +88,13 @@ def plot(runs, path):
 
 
 def main():
-    rows = measure_named_runs(
+    measure_named_runs(
         __doc__.splitlines()[0], list(RUNS), lambda name: " ".join(overrides_for(*RUNS[name])),
         lambda name, workdir: measure(name, *RUNS[name], workdir),
         lambda r: (f"{r['status']} {r['reason']}: {'hangs' if r['hangs'] else 'falls at'} "
                    f"{'' if r['hangs'] else r['fall_time_s']} ({r['volume_over_tate']:.2f} x Tate), "
                    f"{r['wall_time_s']:.0f} s wall, {r['steps']} steps"),
-        lambda rows: OUT.write_text(json.dumps({"machine": {"cores": 2, "note": "shared 2-core machine"},
-                                                "runs": rows}, indent=1)),
-        OUT)
-    if rows is not None:
-        plot(rows, OUT.with_suffix(".png"))
+        OUT, plot)
 
 
 if __name__ == "__main__":

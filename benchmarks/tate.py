@@ -11,7 +11,6 @@ interrupted benchmark keeps what it measured (docs/catheter.md, "Tate's law").
 Writes docs/benchmarks/tate.json and docs/benchmarks/tate.png.
 Usage: python benchmarks/tate.py [--only NAME ...] [--list]
 """
-import json
 import sys
 import time
 from pathlib import Path
@@ -135,17 +134,13 @@ def plot(runs, path):
 
 
 def main():
-    rows = measure_named_runs(
+    measure_named_runs(
         __doc__.splitlines()[0], list(RUNS), lambda name: " ".join(overrides_for(*RUNS[name])),
         lambda name, workdir: measure(name, *RUNS[name], workdir),
         lambda r: (f"{r['status']} {r['reason']}: volume {r['drop_volume_m3']} m^3 at {r['drop_time_s']} s, "
                    f"{r['volume_over_tate']} x Tate, {r['volume_over_harkins_brown']} x Harkins-Brown, "
                    f"{r['wall_time_s']:.0f} s wall, {r['steps']} steps"),
-        lambda rows: OUT.write_text(json.dumps({"machine": {"cores": 2, "note": "shared 2-core machine"},
-                                                "runs": rows}, indent=1)),
-        OUT)
-    if rows is not None:
-        plot(rows, OUT.with_suffix(".png"))
+        OUT, plot)
 
 
 if __name__ == "__main__":
