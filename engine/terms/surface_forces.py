@@ -114,19 +114,8 @@ class SurfaceForces:
         reaches = np.ones((n, 2), dtype=bool)
         tube = sim.scene.tube
         if tube is not None:
-            height = p.position[:, -1] - tube.tip
-            rho = np.sqrt((p.position[:, :-1] ** 2).sum(axis=1))
-            tip_row = sim.thin_wall & (height < l0)
-            faces[tip_row, 1, d - 1] = -1.0         # the second face is the tip's, the first a side (bore or outer)
-            depth[tip_row, 1] = height[tip_row]
-            faces[tip_row & (p.wall_normal[:, -1] < -0.5), 0] = 0.0   # its own surface is the tip's: no side
-            margin = 0.25 * l0      # the tube's faces end at its radii, less the staircase's roughness
-            under_tip_face = (rho > tube.inner - margin) & (rho < tube.outer + margin)
-            # a side face is wetted by liquid beside it, but the outer one is reached by a contact line down to a
-            # spacing below the tip: that is where the line leaves the rim for the outer wall
-            wetting = np.column_stack([sim.is_fluid & (height > 0.0), sim.is_fluid & under_tip_face])
-            reaches = np.column_stack([(height > 0.0) | ((height > -l0) & (rho > tube.outer - margin)),
-                                       under_tip_face])
+            wetting, reaches = tube.contact_faces(p.position, p.wall_normal, sim.thin_wall, sim.is_fluid, faces, depth,
+                                                  l0)
             thin = dry_faces(p.position, neighbours.period, neighbours.start, neighbours.index, wetting,
                              sim.thin_wall, faces, depth, l0)
             dry[sim.thin_wall] = thin[sim.thin_wall]

@@ -59,6 +59,26 @@ class TubeWall:
         return drop_pairs_through_tube(pos, start, index, kind, WALL, DUMMY, self.inner + self.margin,
                                        self.outer - self.margin, self.tip, self.top)
 
+    def contact_faces(self, pos, wall_normal, thin_wall, is_fluid, faces, depth, l0):
+        """The tube's surfaces for a contact line (engine/terms/surface_forces.py ``contact_faces``): gives the
+        lowest row of ``thin_wall`` particles the tip face as its second face in ``faces`` and ``depth`` (the
+        first stays its side, bore or outer, or none where its own surface is the tip's), and returns
+        (wetting, reaches), (N, 2) each: which liquid particles wet, and which lie over, each kind of face. A side
+        face is wetted by liquid beside it, but the outer one is reached by a contact line down to a spacing below
+        the tip: that is where the line leaves the rim for the outer wall."""
+        d = pos.shape[1]
+        height = pos[:, -1] - self.tip
+        rho = np.sqrt((pos[:, :-1] ** 2).sum(axis=1))
+        tip_row = thin_wall & (height < l0)
+        faces[tip_row, 1, d - 1] = -1.0
+        depth[tip_row, 1] = height[tip_row]
+        faces[tip_row & (wall_normal[:, -1] < -0.5), 0] = 0.0
+        margin = 0.25 * l0      # the faces end at the radii, less the staircase's roughness
+        under_tip_face = (rho > self.inner - margin) & (rho < self.outer + margin)
+        wetting = np.column_stack([is_fluid & (height > 0.0), is_fluid & under_tip_face])
+        reaches = np.column_stack([(height > 0.0) | ((height > -l0) & (rho > self.outer - margin)), under_tip_face])
+        return wetting, reaches
+
     def holds(self, pos):
         """True for positions inside the tube's solid (its own wall particles)."""
         rho = np.sqrt((pos[:, :-1] ** 2).sum(axis=1))
