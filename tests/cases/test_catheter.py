@@ -161,3 +161,21 @@ def test_liquid_flung_above_the_tips_plane_away_from_the_tube_is_detached(tmp_pa
     probe, events = DetachmentProbe(case), Events()
     assert sim.run([probe, events]) == "completed"
     assert [e["kind"] for e in events.seen] == ["detachment"] and events.seen[0]["particles"] == int(cap.sum())
+
+
+def test_a_detached_drop_at_the_regions_side_is_removed_and_stays_in_the_mass_balance():
+    """With reduced gravity a detached drop that reaches a side of the region is taken out (it can act on nothing),
+    instead of stopping the run when it leaves; its particles stay counted."""
+    case = load_case(CASES / "catheter_planar_2d.yaml", ["numerics.end_time=0.01", "numerics.output_interval=0.005",
+                                                          "drop_min_particles=100000"])
+    scene = build_scene(case)
+    p = scene.particles
+    cap = (p.kind == 0) & (p.position[:, -1] < -0.5 * case.tube.outer_diameter)
+    p.position[cap, 0] += scene.upper[0] - p.position[cap, 0].max() - 0.5 * case.numerics.l0    # against the side
+    sim = Simulation(case, scene)
+    probe = DetachmentProbe(case)
+    before = int(((p.kind == 0) & (p.phase == 0)).sum())
+    assert sim.run([probe]) == "completed"
+    assert probe.removed_particles == int(cap.sum())
+    assert int(((sim.particles.kind == 0) & (sim.particles.phase == 0)).sum()) < before
+    assert abs(probe.metrics(sim)["mass_balance_error_rel"]) < 0.01
