@@ -6,7 +6,8 @@ with ``prefill_volume`` set, the injection slowed to 1e-5 m/s and 1 s to run; a 
 then hangs. Tate's ideal volume for the outer rim is 1.92e-8 m^3 and the experiment's drops fell at 1.80e-8
 m^3 (0.94 times it). A sphere released at the rim is not the equilibrium shape, so the largest volume that hangs
 bounds the quasi-static critical volume from below. Two runs repeat the surface pressure's bracket at the
-inertial capillary step (c2 = 0), the time-step check (docs/catheter.md, "The surface pressure on the catheter").
+inertial capillary step (c2 = 0), the time-step check, and two at l0 = 1.25e-4 m, the spacing check
+(docs/catheter.md, "The surface pressure on the catheter").
 
 Writes docs/benchmarks/pendant_hold.json and docs/benchmarks/pendant_hold.png.
 Usage: python benchmarks/pendant_hold.py [--only NAME ...] [--list]
@@ -25,12 +26,20 @@ from named_runs import measure_named_runs  # noqa: E402
 CASE = ROOT / "cases" / "catheter_preview_3d.yaml"
 OUT = ROOT / "docs" / "benchmarks" / "pendant_hold.json"
 VOLUMES = (1.0e-8, 1.5e-8, 1.75e-8, 2.0e-8, 2.5e-8)
-SHORT_STEP = ["numerics.time_step.viscous_capillary=0"]
+# series of checks: name suffix -> (legend, further overrides)
+CHECKS = {"c2-0": ("surface pressure, c2 = 0", ["numerics.time_step.viscous_capillary=0"]),
+          "l0-1.25e-4": ("surface pressure, l0 = 1.25e-4 m", ["numerics.l0=1.25e-4"])}
 # name: (tension model, pre-filled volume m^3, further overrides)
 RUNS = {f"{model}-{volume:g}": (model, volume, []) for model in ("surface_pressure", "potential")
         for volume in VOLUMES}
-RUNS.update({f"surface_pressure-{volume:g}-c2-0": ("surface_pressure", volume, SHORT_STEP)
-             for volume in (1.75e-8, 2.0e-8)})
+RUNS.update({f"surface_pressure-{volume:g}-{check}": ("surface_pressure", volume, CHECKS[check][1])
+             for check, volumes in (("c2-0", (1.75e-8, 2.0e-8)), ("l0-1.25e-4", (1.5e-8, 1.75e-8)))
+             for volume in volumes})
+
+
+def series(name):
+    """The check a run belongs to: the suffix of its name after the volume, '' for the main sweep."""
+    return next((check for check in CHECKS if name.endswith(check)), "")
 
 
 def overrides_for(model, volume, extra):
@@ -63,15 +72,15 @@ def plot(runs, path):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     fig, ax = plt.subplots(figsize=(7.5, 4.4))
-    labels = {("surface_pressure", False): "surface pressure", ("surface_pressure", True): "surface pressure, c2 = 0",
-              ("potential", False): "potential (default)"}
-    for (model, short), label in labels.items():
-        rows = [r for r in runs if r["tension_model"] == model and r["name"].endswith("c2-0") == short]
+    labels = {("surface_pressure", ""): ("surface pressure", "o-"), ("potential", ""): ("potential (default)", "o-"),
+              **{("surface_pressure", check): (legend, "s--") for check, (legend, _) in CHECKS.items()}}
+    for (model, check), (label, style) in labels.items():
+        rows = [r for r in runs if r["tension_model"] == model and series(r["name"]) == check]
         if not rows:
             continue
         x = [r["volume_over_tate"] for r in rows]
         y = [r["fall_time_s"] if not r["hangs"] else r["sim_time_s"] for r in rows]
-        line, = ax.plot(x, y, "o-" if not short else "s--", label=label)
+        line, = ax.plot(x, y, style, label=label)
         for r, xi, yi in zip(rows, x, y):
             if r["hangs"]:
                 ax.annotate("hangs", (xi, yi), fontsize=7, xytext=(3, 3), textcoords="offset points",
@@ -80,7 +89,7 @@ def plot(runs, path):
     ax.axvline(1.0, color="k", ls="--", lw=0.8, label="Tate, ideal")
     ax.set_xlabel("pre-filled volume / Tate's ideal volume (1.92e-8 m^3)")
     ax.set_ylabel("time to fall (s); 1 s: still hanging")
-    ax.set_title("A drop hanging from the catheter, 3D, l0 = 1/6 mm, no injection")
+    ax.set_title("A drop hanging from the catheter, 3D, l0 = 1/6 mm unless said, no injection")
     ax.set_ylim(bottom=0)
     ax.legend(fontsize=8)
     fig.tight_layout()

@@ -4,7 +4,8 @@ surface forces after the implicit viscous solve (projection) and inside it (pred
 Usage: python benchmarks/diagnostics/surface_force_placement.py SET [SET ...]
 SET is one of
 - right_angle: the Young 90 deg drop (R = 1 mm, mu = 0.05 Pa s, 8 mm plate, 0.1 s) at c1 = 0.5, 0.25, 0.1, 0.05;
-- table2: cases/sessile_drop_2d.yaml (SCR780, 1 s) at c1 = 0.25 and 0.0625 (about 2 and 8 minutes a run);
+- table2: cases/sessile_drop_2d.yaml as it was when measured (SCR780, l0 = 1e-4 m, 1 s) at c1 = 0.25 and 0.0625
+  (about 2 and 8 minutes a run);
 - sweep: the adhesion sweep of benchmarks/contact_angle.py (Young 30-150 deg, 0.4 s) at c1 = 0.25;
 - tate_low_rate: cases/tate_check_3d.yaml at a tenth of its flow rate, c2 = 0, c1 = 0.25, 0.125, 0.0625
   (projection only; 5-13 minutes a run).
@@ -24,7 +25,8 @@ from engine.spec import load_case, validate_case  # noqa: E402
 
 PLACEMENTS = ("projection", "predictor")
 RIGHT_ANGLE = ["tension_model=potential", "liquid.viscosity=0.05", "liquid.density=1000", "solid.surface_energy=0.0108",
-               "solid_liquid_energy=0.0108", "drop_radius=1e-3", "plate_width=8e-3", "numerics.end_time=0.1"]
+               "solid_liquid_energy=0.0108", "drop_radius=1e-3", "plate_width=8e-3", "numerics.end_time=0.1",
+               "numerics.l0=1e-4"]
 TATE_LOW_RATE = ["injection.flow_rate=4.4e-10", "numerics.end_time=12", "numerics.output_interval=0.25",
                  "numerics.time_step.viscous_capillary=0"]
 
@@ -40,7 +42,9 @@ def runs(name):
     elif name == "table2":
         for c1 in (0.25, 0.0625):
             for placement in PLACEMENTS:
-                yield f"{placement} c1={c1}", load_case(sessile, ["tension_model=potential",
+                yield f"{placement} c1={c1}", load_case(sessile, ["tension_model=potential", "numerics.l0=1e-4",
+                                                                  "numerics.end_time=1.0",
+                                                                  "numerics.output_interval=0.05",
                                                                   f"numerics.time_step.capillary={c1}",
                                                                   f"numerics.surface_forces={placement}"])
     elif name == "sweep":

@@ -21,7 +21,9 @@ With the ``contact_angle`` wettability model the adhesion tension is sigma cos(t
   liquid round it: the contact line is free to take any angle at an edge, as Gibbs' criterion has it.
 - The angle at a site: the plane fitted through the surface particles around it, bent by the curvature of the
   surface nearby (a quadric of its own would rest on two or three points at an edge), followed down to the wall's
-  surface plane.
+  surface plane. The plane is fitted about the site's normal; where too few surface particles agree with that
+  (under an overhang the walls' dummy layers, outside the pressure equation, tilt it into the wall), about its
+  normal among all particles, so that a contact line always has its sites.
 - Each site's force (a site stands for l0 of contact line, so its liquid of mass rho l0^d carries f l0^(d-1)) is
   shared out over the liquid within ``SPREAD`` spacings (at most the fit's radius, which the neighbour lists
   reach), as the wedge of liquid at a real contact line carries it. On the square lattice the sites along a
@@ -62,9 +64,55 @@ def _root_towards_wall(c0, c1, c2):
     return best
 
 
+@njit(cache=True)
+def _fit_plane(pos, period, start, index, i, surface, normals, radius, dim, nx, ny, nz, bend):
+    """Coefficients (a, b[, c]) of the plane h = a + b u (+ c v) through the surface particles around i (offsets
+    in units of ``radius`` along the normal (nx, ny, nz) and its tangents, less the ``bend``), or an empty array
+    where the normal is zero or fewer than dim + 1 points agree with it."""
+    size = dim      # a line in 2D, a plane in 3D
+    if nx == 0.0 and ny == 0.0 and nz == 0.0:
+        return np.zeros(0)
+    t1x, t1y, t1z, t2x, t2y, t2z = tangents(dim, nx, ny, nz)
+    a = np.zeros((size, size))
+    b = np.zeros(size)
+    basis = np.zeros(size)
+    points = 0
+    for m in range(start[i], start[i + 1] + 1):     # the last one is the site itself
+        dx, dy, dz, w = fit_point(pos, period, start, index, i, m, surface, normals, radius, nx, ny, nz)
+        if w == 0.0:
+            continue
+        u = dx * t1x + dy * t1y + dz * t1z
+        v = dx * t2x + dy * t2y + dz * t2z
+        h = dx * nx + dy * ny + dz * nz - 0.5 * bend * (u * u + v * v)
+        basis[0] = 1.0
+        basis[1] = u
+        if size == 3:
+            basis[2] = v
+        for p in range(size):
+            b[p] += w * basis[p] * h
+            for q in range(size):
+                a[p, q] += w * basis[p] * basis[q]
+        points += 1
+    if points < size + 1 or not _solve_in_place(a, b, size):
+        return np.zeros(0)
+    return b
+
+
+@njit(cache=True)
+def _site_plane(pos, period, start, index, i, surface, normals, filled_normals, radius, dim, bend):
+    """The normal a site's plane is fitted about and the plane's coefficients (empty: no fit): its own normal,
+    or where too few surface particles agree with that, its normal among all particles."""
+    nx, ny, nz = normals[i, 0], normals[i, 1], normals[i, 2]
+    b = _fit_plane(pos, period, start, index, i, surface, normals, radius, dim, nx, ny, nz, bend)
+    if len(b):
+        return nx, ny, nz, b
+    nx, ny, nz = filled_normals[i, 0], filled_normals[i, 1], filled_normals[i, 2]
+    return nx, ny, nz, _fit_plane(pos, period, start, index, i, surface, normals, radius, dim, nx, ny, nz, bend)
+
+
 @njit(cache=True, parallel=True)
 def contact_line_forces(pos, period, start, index, surface, edge, is_wall, faces, face_depth, face_dry, reaches,
-                        normals, kappa, radius, l0, sigma, adhesion_tension):
+                        normals, filled_normals, kappa, radius, l0, sigma, adhesion_tension):
     """Force per unit length of contact line (N/m, along the wall, out from the liquid) at every site among the
     ``edge`` particles, zero elsewhere, and the cosine of the angle measured there (NaN where it is not a site).
     Each wall particle has up to two surfaces: ``faces`` (N, 2, 3; inward normals, zero for none), its depth behind
@@ -75,7 +123,6 @@ def contact_line_forces(pos, period, start, index, surface, edge, is_wall, faces
     n, dim = pos.shape
     force = np.zeros((n, 3))
     cosine = np.full(n, np.nan)
-    size = 2 if dim == 2 else 3
     for i in prange(n):
         if not edge[i]:
             continue
@@ -107,36 +154,16 @@ def contact_line_forces(pos, period, start, index, surface, edge, is_wall, faces
                     same_face = True
         if not same_face:
             continue
-        nx, ny, nz = normals[i, 0], normals[i, 1], normals[i, 2]
-        if nx == 0.0 and ny == 0.0 and nz == 0.0:
-            continue
-        t1x, t1y, t1z, t2x, t2y, t2z = tangents(dim, nx, ny, nz)
         # the surface through the surface particles around i, in units of the radius: a plane h = a + b u (+ c v)
-        # bent by the curvature of the surface nearby (a fit of its own would rest on too few points at an edge)
+        # bent by the curvature of the surface nearby (a fit of its own would rest on too few points at an edge);
+        # fitted about the particle's normal, or where too few surface particles agree with that, about its normal
+        # among all particles (``filled_normals``)
         bend, weights = fitted_mean(pos, period, start, index, i, surface, kappa, radius)
         bend = -bend / weights * radius / (dim - 1) if weights > 0.0 else 0.0   # h_uu = h_vv, in units of 1/radius
-        a = np.zeros((size, size))
-        b = np.zeros(size)
-        basis = np.zeros(size)
-        points = 0
-        for m in range(start[i], start[i + 1] + 1):     # the last one is the site itself
-            dx, dy, dz, w = fit_point(pos, period, start, index, i, m, surface, normals, radius)
-            if w == 0.0:
-                continue
-            u = dx * t1x + dy * t1y + dz * t1z
-            v = dx * t2x + dy * t2y + dz * t2z
-            h = dx * nx + dy * ny + dz * nz - 0.5 * bend * (u * u + v * v)
-            basis[0] = 1.0
-            basis[1] = u
-            if dim == 3:
-                basis[2] = v
-            for p in range(size):
-                b[p] += w * basis[p] * h
-                for q in range(size):
-                    a[p, q] += w * basis[p] * basis[q]
-            points += 1
-        if points < size + 1 or not _solve_in_place(a, b, size):
+        nx, ny, nz, b = _site_plane(pos, period, start, index, i, surface, normals, filled_normals, radius, dim, bend)
+        if not len(b):
             continue
+        t1x, t1y, t1z, t2x, t2y, t2z = tangents(dim, nx, ny, nz)
         # follow the fitted surface down to the wall's surface plane along the steepest descent
         gu = -(wx * t1x + wy * t1y + wz * t1z)
         gv = -(wx * t2x + wy * t2y + wz * t2z)

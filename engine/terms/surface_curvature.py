@@ -103,15 +103,14 @@ def _tangents_3d(nx, ny, nz):
 
 
 @njit(cache=True, inline="always")
-def fit_point(pos, period, start, index, i, m, surface, normals, radius):
+def fit_point(pos, period, start, index, i, m, surface, normals, radius, nx, ny, nz):
     """Offset from particle i (in units of ``radius``) and weight (1 - r/radius)^2 of the m-th point of a fit
-    around i: its surface neighbours within ``radius`` whose normal is within 90 deg of its own, and for
+    around i: its surface neighbours within ``radius`` whose normal is within 90 deg of i's (nx, ny, nz), and for
     m = start[i + 1] the particle itself (weight 1); weight 0 for a neighbour left out."""
     if m == start[i + 1]:
         return 0.0, 0.0, 0.0, 1.0
     j = index[m]
-    if not surface[j] or normals[j, 0] * normals[i, 0] + normals[j, 1] * normals[i, 1] + \
-            normals[j, 2] * normals[i, 2] < ALIGNED:
+    if not surface[j] or normals[j, 0] * nx + normals[j, 1] * ny + normals[j, 2] * nz < ALIGNED:
         return 0.0, 0.0, 0.0, 0.0
     dx, dy, dz, r = pair_offset(pos, i, j, period)
     if r >= radius:
@@ -139,7 +138,7 @@ def surface_curvature(pos, period, start, index, surface, normals, radius, large
         basis = np.zeros(size)
         points = 0
         for m in range(start[i], start[i + 1] + 1):     # the last one is the particle itself
-            dx, dy, dz, w = fit_point(pos, period, start, index, i, m, surface, normals, radius)
+            dx, dy, dz, w = fit_point(pos, period, start, index, i, m, surface, normals, radius, nx, ny, nz)
             if w == 0.0:
                 continue
             h = dx * nx + dy * ny + dz * nz

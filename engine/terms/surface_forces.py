@@ -91,11 +91,16 @@ class SurfaceForces:
                                  self.l0)
         normals = outward_normals(p.position, nl.period, nl.start, nl.index, surface | edge, sim.in_equation,
                                   self.re_normal)
+        # the fallback of a site where too few surface particles agree with its normal: the normal with every
+        # particle filling space, the walls' dummy layers too (their gap tilts the first normal into the wall at an
+        # overhang; without a site the contact line stays pinned: a Table 2 drop stopped at 40 deg)
+        filled_normals = outward_normals(p.position, nl.period, nl.start, nl.index, edge,
+                                         np.ones(p.count, dtype=np.bool_), self.re_normal)
         kappa = surface_curvature(p.position, nl.period, nl.start, nl.index, surface, normals, self.curvature_radius,
                                   (self.dimension - 1) / self.l0)
         force, self.contact_cosine = contact_line_forces(
             p.position, nl.period, nl.start, nl.index, surface, edge, is_wall, faces, face_depth, face_dry, reaches,
-            normals, kappa, self.curvature_radius, self.l0, self.sigma, self.adhesion_tension)
+            normals, filled_normals, kappa, self.curvature_radius, self.l0, self.sigma, self.adhesion_tension)
         return spread_line_force(p.position, nl.period, nl.start, nl.index, force, sim.is_fluid, sim.density, self.l0,
                                  min(SPREAD * self.l0, self.curvature_radius))
 

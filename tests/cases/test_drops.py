@@ -65,6 +65,7 @@ def test_contact_line_force_pushes_towards_young_from_either_side(start):
     outward = {}
     for young in (30.0, 150.0):
         drop = load_case(CASES / "sessile_drop_2d.yaml", ["liquid.viscosity=0.05", "drop_radius=1e-3",
+                                                          "numerics.l0=1e-4",
                                                           "plate_width=1e-2", f"initial_angle={start}",
                                                           *energies_for(young)])
         sim = Simulation(drop, build_scene(drop))
@@ -121,24 +122,28 @@ def test_sessile_drop_2d_angle_within_3_degrees_of_young(angle, run_case, reques
         request.applymarker(pytest.mark.xfail(strict=False, reason=f"measured: {SESSILE_MEASURED[angle]} at Young "
                                               f"{angle:g} deg (docs/wettability.md)"))
     process, summary, _ = run_case(CASES / "sessile_drop_2d.yaml", "liquid.viscosity=0.05", "liquid.density=1000",
-                                   "drop_radius=1e-3", "plate_width=1e-2", "numerics.end_time=0.4",
+                                   "drop_radius=1e-3", "numerics.l0=1e-4", "plate_width=1e-2",
+                                   "numerics.end_time=0.4",
                                    "numerics.output_interval=0.02", *energies_for(angle))
     assert process.returncode == 0, process.stderr
     assert abs(summary["metrics"]["contact_angle_deg"] - angle) <= 3.0
 
 
-@pytest.mark.xfail(strict=True, reason="measured: 48.0 deg after the case's 1.0 s (the pair potential: 72.5 deg); "
-                   "SCR780 spreads slowly (Cox-Voinov: about 30 s to near 26 deg; docs/wettability.md)")
 def test_table_2_materials_give_26_degrees(run_case):
+    """The shipped Table 2 case (SCR780 on PTFE, R = 10 l0) spreads from the half disc for 12 s and settles at
+    Young's 26.1 deg within 3 deg, from the energies alone (measured 27.8 deg; docs/wettability.md)."""
     process, summary, _ = run_case(CASES / "sessile_drop_2d.yaml")
     assert process.returncode == 0, process.stderr
-    assert abs(summary["metrics"]["contact_angle_deg"] - 26.1) <= 3.0
+    metrics = summary["metrics"]
+    assert metrics["young_angle_deg"] == pytest.approx(26.08, abs=0.01)
+    assert abs(metrics["contact_angle_deg"] - 26.1) <= 3.0
 
 
 def _right_angle_drop(run_case, placement):
     """The Young 90 deg drop of docs/wettability.md at a long step (c1 = 0.5), 0.1 s from a half disc."""
     process, summary, _ = run_case(CASES / "sessile_drop_2d.yaml", "tension_model=potential", "liquid.viscosity=0.05",
-                                   "liquid.density=1000", "drop_radius=1e-3", "plate_width=8e-3", "numerics.end_time=0.1",
+                                   "liquid.density=1000", "drop_radius=1e-3", "numerics.l0=1e-4", "plate_width=8e-3",
+                                   "numerics.end_time=0.1",
                                    "numerics.time_step.capillary=0.5",
                                    f"numerics.surface_forces={placement}", *energies_for(90.0))
     assert process.returncode == 0, process.stderr

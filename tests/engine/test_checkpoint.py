@@ -73,7 +73,7 @@ def test_a_resumed_sessile_drop_keeps_its_contact_line(tmp_path):
     """The contact-line force reads the last step's free surface, so the checkpoint keeps those flags: a
     resumed drop goes on exactly as the uninterrupted one."""
     case = load_case(ROOT / "cases" / "sessile_drop_2d.yaml", [
-        "liquid.viscosity=0.05", "liquid.density=1000", "drop_radius=1e-3", "plate_width=1e-2",
+        "liquid.viscosity=0.05", "liquid.density=1000", "drop_radius=1e-3", "plate_width=1e-2", "numerics.l0=1e-4",
         "liquid.surface_energy=0.0108", "solid.surface_energy=0.0154", "solid_liquid_energy=0.010",   # Young 60 deg
         "numerics.end_time=0.01", "numerics.output_interval=0.005"])
     assert case.tension_method() == "surface_pressure"

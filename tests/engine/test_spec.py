@@ -87,7 +87,8 @@ def test_initial_cap_angle_is_bounded_and_needs_a_thick_enough_cap_and_a_wide_en
     (line,) = lines_for(CASES / "sessile_drop_2d.yaml", "initial_angle=12")
     assert "plate_width" in line and "12.0 deg" in line
     # the film must be one kernel radius thick: the potential's 4.0 l0, or the curvature fit's 3.1 l0
-    (line,) = lines_for(CASES / "sessile_drop_2d.yaml", "initial_angle=10", "drop_radius=1e-3", "tension_model=potential")
+    (line,) = lines_for(CASES / "sessile_drop_2d.yaml", "initial_angle=10", "drop_radius=1e-3", "numerics.l0=1e-4",
+                        "tension_model=potential")
     assert "initial_angle = 10 deg" in line and "thinner than the largest kernel radius 0.0004 m" in line
-    (line,) = lines_for(CASES / "sessile_drop_2d.yaml", "initial_angle=10", "drop_radius=0.8e-3")
+    (line,) = lines_for(CASES / "sessile_drop_2d.yaml", "initial_angle=10", "drop_radius=0.8e-3", "numerics.l0=1e-4")
     assert "initial_angle = 10 deg" in line and "thinner than the largest kernel radius 0.00031 m" in line

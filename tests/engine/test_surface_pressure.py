@@ -129,6 +129,32 @@ def test_shifting_keeps_surface_particles_on_their_surface():
     assert abs(kept[1]) < 0.1 * abs(kept[0]) and kept[0] < 0     # along the surface, back towards its site
 
 
+
+def test_a_site_whose_own_normal_points_into_the_wall_is_fitted_about_its_normal_among_all_particles():
+    """Under an overhang an edge particle's normal (from the particles in the pressure equation) can tilt into the
+    wall, where the dummy layers leave a gap; the surface particles above then disagree with it and the fit has
+    too few points. Without a fallback there is no site and the contact line stays pinned (a Table 2 drop stopped
+    at 40 deg; docs/wettability.md, "Table 2, run to rest")."""
+    from engine.terms.contact_line import _site_plane
+    pos = np.array([[0.0, 0.3], [-0.22, 1.41], [0.64, 0.84], [-0.6, 2.3]]) * L0      # the site, then its surface
+    surface = np.array([False, True, True, True])
+    tilted, filled = np.array([0.747, -0.665, 0.0]), np.array([0.937, 0.35, 0.0])
+    normals = np.array([tilted, [0.6, 0.8, 0.0], [0.863, 0.506, 0.0], [0.6, 0.8, 0.0]])
+    filled_normals = np.zeros_like(normals)
+    filled_normals[0] = filled
+    nl = neighbours(pos, 3.1 * L0)
+    args = (pos, nl.period, nl.start, nl.index, 0, surface)
+    *normal, plane = _site_plane(*args, normals, filled_normals, 3.1 * L0, 2, 0.0)
+    assert normal == pytest.approx(filled.tolist()) and len(plane) == 2
+    # a normal the surface agrees with is kept: the fallback changes nothing where the first fit works
+    normals[0] = [0.8, 0.6, 0.0]
+    *normal, plane = _site_plane(*args, normals, filled_normals, 3.1 * L0, 2, 0.0)
+    assert normal == pytest.approx([0.8, 0.6, 0.0]) and len(plane) == 2
+    # with neither normal there is no site
+    normals[0] = tilted
+    *normal, plane = _site_plane(*args, normals, np.zeros_like(normals), 3.1 * L0, 2, 0.0)
+    assert len(plane) == 0
+
 def test_held_pressure_is_what_the_surface_imposes_on_a_still_block():
     """With no source, the PPE interior takes the pressure that the Dirichlet (surface) particles hold."""
     from engine.kernels.sparse import solve_cg
