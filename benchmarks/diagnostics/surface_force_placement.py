@@ -26,7 +26,7 @@ from engine.spec import load_case, validate_case  # noqa: E402
 PLACEMENTS = ("projection", "predictor")
 RIGHT_ANGLE = ["tension_model=potential", "liquid.viscosity=0.05", "liquid.density=1000", "solid.surface_energy=0.0108",
                "solid_liquid_energy=0.0108", "drop_radius=1e-3", "plate_width=8e-3", "numerics.end_time=0.1",
-               "numerics.l0=1e-4"]
+               "numerics.l0=1e-4", "numerics.output_interval=0.05"]
 TATE_LOW_RATE = ["injection.flow_rate=4.4e-10", "numerics.end_time=12", "numerics.output_interval=0.25",
                  "numerics.time_step.viscous_capillary=0"]
 

@@ -21,9 +21,10 @@ With the ``contact_angle`` wettability model the adhesion tension is sigma cos(t
   liquid round it: the contact line is free to take any angle at an edge, as Gibbs' criterion has it.
 - The angle at a site: the plane fitted through the surface particles around it, bent by the curvature of the
   surface nearby (a quadric of its own would rest on two or three points at an edge), followed down to the wall's
-  surface plane. The plane is fitted about the site's normal; where too few surface particles agree with that
-  (under an overhang the walls' dummy layers, outside the pressure equation, tilt it into the wall), about its
-  normal among all particles, so that a contact line always has its sites.
+  surface plane. The plane is fitted about the site's normal. An edge particle off the free surface (under an
+  overhang) with no site within EDGE_REACH of it, whose normal no fit agrees with (the walls' dummy layers are
+  outside the pressure equation and tilt it into the wall), is fitted about its normal among all particles, so
+  that the line keeps a site there.
 - Each site's force (a site stands for l0 of contact line, so its liquid of mass rho l0^d carries f l0^(d-1)) is
   shared out over the liquid within ``SPREAD`` spacings (at most the fit's radius, which the neighbour lists
   reach), as the wedge of liquid at a real contact line carries it. On the square lattice the sites along a
@@ -100,8 +101,8 @@ def _fit_plane(pos, period, start, index, i, surface, normals, radius, dim, nx, 
 
 @njit(cache=True)
 def _site_plane(pos, period, start, index, i, surface, normals, filled_normals, radius, dim, bend):
-    """The normal a site's plane is fitted about and the plane's coefficients (empty: no fit): its own normal,
-    or where too few surface particles agree with that, its normal among all particles."""
+    """The normal a site's plane is fitted about and the plane's coefficients (empty: no fit): ``normals[i]``,
+    or where that is zero or too few surface particles agree with it, ``filled_normals[i]``."""
     nx, ny, nz = normals[i, 0], normals[i, 1], normals[i, 2]
     b = _fit_plane(pos, period, start, index, i, surface, normals, radius, dim, nx, ny, nz, bend)
     if len(b):
@@ -156,8 +157,8 @@ def contact_line_forces(pos, period, start, index, surface, edge, is_wall, faces
             continue
         # the surface through the surface particles around i, in units of the radius: a plane h = a + b u (+ c v)
         # bent by the curvature of the surface nearby (a fit of its own would rest on too few points at an edge);
-        # fitted about the particle's normal, or where too few surface particles agree with that, about its normal
-        # among all particles (``filled_normals``)
+        # fitted about ``normals``, or where that fails about ``filled_normals`` (engine/terms/surface_forces.py
+        # passes those for the edge particles under an overhang that have no site near them)
         bend, weights = fitted_mean(pos, period, start, index, i, surface, kappa, radius)
         bend = -bend / weights * radius / (dim - 1) if weights > 0.0 else 0.0   # h_uu = h_vv, in units of 1/radius
         nx, ny, nz, b = _site_plane(pos, period, start, index, i, surface, normals, filled_normals, radius, dim, bend)
@@ -201,6 +202,24 @@ def contact_line_forces(pos, period, start, index, surface, edge, is_wall, faces
         force[i, 2] = magnitude * ez / e
         cosine[i] = c
     return force, cosine
+
+
+@njit(cache=True, parallel=True)
+def without_site_nearby(pos, period, start, index, candidates, site, reach):
+    """The ``candidates`` that are not sites themselves and have no ``site`` within ``reach`` (m)."""
+    n = pos.shape[0]
+    out = np.zeros(n, dtype=np.bool_)
+    for i in prange(n):
+        if not candidates[i] or site[i]:
+            continue
+        alone = True
+        for m in range(start[i], start[i + 1]):
+            j = index[m]
+            if site[j] and pair_offset(pos, i, j, period)[3] < reach:
+                alone = False
+                break
+        out[i] = alone
+    return out
 
 
 @njit(cache=True, parallel=True)

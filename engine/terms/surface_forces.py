@@ -12,7 +12,8 @@ import numpy as np
 
 from engine.particles import FLUID, INFLOW, WALL
 from engine.spec.cases import wall_layers
-from engine.terms.contact_line import SPREAD, contact_line_edge, contact_line_forces, dry_faces, spread_line_force
+from engine.terms.contact_line import (EDGE_REACH, SPREAD, contact_line_edge, contact_line_forces, dry_faces,
+                                      spread_line_force, without_site_nearby)
 from engine.terms.interfacial_tension import potential_acceleration
 from engine.terms.surface_curvature import fill_unfitted, outward_normals, surface_curvature
 from engine.terms.wettability import flat_surface_sums, option_codes, paper_acceleration, pair_coefficients
@@ -91,16 +92,26 @@ class SurfaceForces:
                                  self.l0)
         normals = outward_normals(p.position, nl.period, nl.start, nl.index, surface | edge, sim.in_equation,
                                   self.re_normal)
-        # the fallback of a site where too few surface particles agree with its normal: the normal with every
-        # particle filling space, the walls' dummy layers too (their gap tilts the first normal into the wall at an
-        # overhang; without a site the contact line stays pinned: a Table 2 drop stopped at 40 deg)
-        filled_normals = outward_normals(p.position, nl.period, nl.start, nl.index, edge,
-                                         np.ones(p.count, dtype=np.bool_), self.re_normal)
         kappa = surface_curvature(p.position, nl.period, nl.start, nl.index, surface, normals, self.curvature_radius,
                                   (self.dimension - 1) / self.l0)
-        force, self.contact_cosine = contact_line_forces(
-            p.position, nl.period, nl.start, nl.index, surface, edge, is_wall, faces, face_depth, face_dry, reaches,
-            normals, filled_normals, kappa, self.curvature_radius, self.l0, self.sigma, self.adhesion_tension)
+        args = (p.position, nl.period, nl.start, nl.index, surface)
+        tail = (kappa, self.curvature_radius, self.l0, self.sigma, self.adhesion_tension)
+        force, self.contact_cosine = contact_line_forces(*args, edge, is_wall, faces, face_depth, face_dry, reaches,
+                                                         normals, np.zeros_like(normals), *tail)
+        # an edge particle under an overhang with no site near it: its normal (the dummy layers under the wall are
+        # not in the pressure equation) can tilt into the wall so that no fit agrees with it, and a contact line
+        # without a site stays pinned (a Table 2 drop stopped at 40 deg); such a particle is fitted about its
+        # normal among all particles
+        orphans = without_site_nearby(p.position, nl.period, nl.start, nl.index, edge & ~surface,
+                                      np.isfinite(self.contact_cosine), EDGE_REACH * self.l0)
+        if orphans.any():
+            filled_normals = outward_normals(p.position, nl.period, nl.start, nl.index, orphans,
+                                             np.ones(p.count, dtype=np.bool_), self.re_normal)
+            extra, cosine = contact_line_forces(*args, orphans, is_wall, faces, face_depth, face_dry, reaches,
+                                                normals, filled_normals, *tail)
+            rescued = np.isfinite(cosine)
+            force[rescued] = extra[rescued]
+            self.contact_cosine[rescued] = cosine[rescued]
         return spread_line_force(p.position, nl.period, nl.start, nl.index, force, sim.is_fluid, sim.density, self.l0,
                                  min(SPREAD * self.l0, self.curvature_radius))
 

@@ -131,7 +131,7 @@ def test_sessile_drop_2d_angle_within_3_degrees_of_young(angle, run_case, reques
 
 def test_table_2_materials_give_26_degrees(run_case):
     """The shipped Table 2 case (SCR780 on PTFE, R = 10 l0) spreads from the half disc for 12 s and settles at
-    Young's 26.1 deg within 3 deg, from the energies alone (measured 27.8 deg; docs/wettability.md)."""
+    Young's 26.1 deg within 3 deg, from the energies alone (measured 27.9 deg; docs/wettability.md)."""
     process, summary, _ = run_case(CASES / "sessile_drop_2d.yaml")
     assert process.returncode == 0, process.stderr
     metrics = summary["metrics"]
@@ -143,7 +143,7 @@ def _right_angle_drop(run_case, placement):
     """The Young 90 deg drop of docs/wettability.md at a long step (c1 = 0.5), 0.1 s from a half disc."""
     process, summary, _ = run_case(CASES / "sessile_drop_2d.yaml", "tension_model=potential", "liquid.viscosity=0.05",
                                    "liquid.density=1000", "drop_radius=1e-3", "numerics.l0=1e-4", "plate_width=8e-3",
-                                   "numerics.end_time=0.1",
+                                   "numerics.end_time=0.1", "numerics.output_interval=0.05",
                                    "numerics.time_step.capillary=0.5",
                                    f"numerics.surface_forces={placement}", *energies_for(90.0))
     assert process.returncode == 0, process.stderr
@@ -261,7 +261,7 @@ PAPER_OPTIONS = ["pair_sums=all_neighbours", "tension_reference=per_particle", "
 def test_each_paper_option_changes_the_force(option):
     """The same state, one option changed: the paper model's surface force differs."""
     def force(*overrides):
-        case = load_case(CASES / "sessile_drop_2d.yaml", ["wettability.model=paper", *overrides])
+        case = load_case(CASES / "sessile_drop_2d.yaml", ["wettability.model=paper", "numerics.l0=1e-4", *overrides])
         sim = Simulation(case, build_scene(case))
         sim.begin_step()
         sim.step(1e-6)            # free-surface flags for the state

@@ -134,7 +134,8 @@ def test_a_site_whose_own_normal_points_into_the_wall_is_fitted_about_its_normal
     """Under an overhang an edge particle's normal (from the particles in the pressure equation) can tilt into the
     wall, where the dummy layers leave a gap; the surface particles above then disagree with it and the fit has
     too few points. Without a fallback there is no site and the contact line stays pinned (a Table 2 drop stopped
-    at 40 deg; docs/wettability.md, "Table 2, run to rest")."""
+    at 40 deg; docs/wettability.md, "Table 2, run to rest"). surface_forces passes the second normals for edge
+    particles off the free surface with no site near them only."""
     from engine.terms.contact_line import _site_plane
     pos = np.array([[0.0, 0.3], [-0.22, 1.41], [0.64, 0.84], [-0.6, 2.3]]) * L0      # the site, then its surface
     surface = np.array([False, True, True, True])
@@ -154,6 +155,18 @@ def test_a_site_whose_own_normal_points_into_the_wall_is_fitted_about_its_normal
     normals[0] = tilted
     *normal, plane = _site_plane(*args, normals, np.zeros_like(normals), 3.1 * L0, 2, 0.0)
     assert len(plane) == 0
+
+
+def test_only_edge_particles_with_no_site_near_them_get_the_fallback_fit():
+    """The fallback fit is for a contact line that has lost its sites, not a second site beside a working one."""
+    from engine.terms.contact_line import without_site_nearby
+    pos = np.array([[0.0, 0.0], [L0, 0.0], [4 * L0, 0.0], [6 * L0, 0.0]])
+    candidates = np.array([True, True, True, False])
+    site = np.array([True, False, False, True])
+    nl = neighbours(pos, 3.1 * L0)
+    lonely = without_site_nearby(pos, nl.period, nl.start, nl.index, candidates, site, 1.5 * L0)
+    # 0 is a site itself, 1 lies 1 l0 from it, 2 lies 2 l0 from the site at 3 (beyond 1.5 l0), 3 is no candidate
+    assert lonely.tolist() == [False, False, True, False]
 
 def test_held_pressure_is_what_the_surface_imposes_on_a_still_block():
     """With no source, the PPE interior takes the pressure that the Dirichlet (surface) particles hold."""

@@ -126,7 +126,7 @@ def test_rayleigh_and_lamb_periods_of_physics_6():
 @pytest.mark.parametrize("dim, angle", [(2, 40.0), (2, 90.0), (2, 130.0), (3, 130.0)])
 def test_sessile_drop_starts_as_a_cap_of_the_initial_angle_and_the_half_discs_area(dim, angle):
     case = load_case(CASES / f"sessile_drop_{dim}d.yaml", [f"initial_angle={angle}", "drop_radius=2e-3",
-                                                           "plate_width=1.2e-2"])
+                                                           "plate_width=1.2e-2", "numerics.l0=1e-4"])
     scene = build_scene(case)
     l0 = case.numerics.l0
     drop = scene.particles.position[scene.particles.kind == FLUID]
