@@ -109,7 +109,7 @@ def test_oscillation_period_2d_within_10_percent(droplet_2d):
     assert abs(m["oscillation_period_s"] - m["oscillation_period_analytic_s"]) <= 0.10 * m["oscillation_period_analytic_s"]
 
 
-# figures of the angles that miss the bar with the default surface pressure (measured 32.2, 62.6 and 90.6 deg at
+# figures of the angles that miss the bar with the default surface pressure (measured 32.2, 62.7 and 90.6 deg at
 # 30, 60 and 90 deg; the pair potential gave 40.5, 76.6, 97.0, 121.8 deg and a failed run at 150 deg)
 SESSILE_MEASURED = {120.0: "123.8 deg (120.4 deg from the height)", 150.0: "130.4 deg"}
 
