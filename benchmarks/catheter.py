@@ -10,15 +10,13 @@ Writes docs/benchmarks/catheter.json and docs/benchmarks/catheter.png.
 Usage: python benchmarks/catheter.py [--only NAME ...] [--list]
 """
 import sys
-import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from engine.runner import run_case  # noqa: E402
 from engine.spec import load_case  # noqa: E402
-from named_runs import measure_named_runs, write_runs  # noqa: E402
+from named_runs import measure_named_runs, timed_run, write_runs  # noqa: E402
 
 EXPERIMENT_VOLUME_M3, EXPERIMENT_INTERVAL_S = 1.80e-8, 10.48
 OUT = ROOT / "docs" / "benchmarks" / "catheter.json"
@@ -37,9 +35,7 @@ RUNS = {
 
 def measure(name, case_file, overrides, workdir):
     case = load_case(ROOT / "cases" / case_file, overrides)
-    started = time.perf_counter()
-    outcome = run_case(case, Path(workdir) / f"{name}.h5")
-    wall = time.perf_counter() - started
+    outcome, wall = timed_run(case, Path(workdir) / f"{name}.h5")
     summary, metrics = outcome.summary, outcome.summary["metrics"]
     drops = len(metrics["drops"])
     return {

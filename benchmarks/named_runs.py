@@ -1,4 +1,4 @@
-"""Named benchmark runs that are kept between invocations (benchmarks/catheter.py, benchmarks/tate.py).
+"""Named benchmark runs that are kept between invocations (benchmarks/catheter.py, tate.py, pendant_hold.py).
 
 ``--list`` shows the runs, ``--only NAME ...`` remeasures some and keeps the others' rows from the JSON file,
 and every row is saved as soon as it is measured, so an interrupted benchmark keeps what it measured.
@@ -6,9 +6,19 @@ and every row is saved as soon as it is measured, so an interrupted benchmark ke
 import argparse
 import json
 import tempfile
+import time
+
+from engine.runner import run_case
 
 
 MACHINE = {"cores": 2, "note": "shared 2-core machine"}
+
+
+def timed_run(case, path):
+    """Run ``case`` into the result file ``path``: the outcome and the wall time it took (s)."""
+    started = time.perf_counter()
+    outcome = run_case(case, path)
+    return outcome, time.perf_counter() - started
 
 
 def write_runs(out, rows, **extra):

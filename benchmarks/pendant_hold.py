@@ -13,15 +13,13 @@ Writes docs/benchmarks/pendant_hold.json and docs/benchmarks/pendant_hold.png.
 Usage: python benchmarks/pendant_hold.py [--only NAME ...] [--list]
 """
 import sys
-import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from engine.runner import run_case  # noqa: E402
 from engine.spec import load_case  # noqa: E402
-from named_runs import measure_named_runs  # noqa: E402
+from named_runs import measure_named_runs, timed_run  # noqa: E402
 
 CASE = ROOT / "cases" / "catheter_preview_3d.yaml"
 OUT = ROOT / "docs" / "benchmarks" / "pendant_hold.json"
@@ -50,9 +48,7 @@ def overrides_for(model, volume, extra):
 def measure(name, model, volume, extra, workdir):
     overrides = overrides_for(model, volume, extra)
     case = load_case(CASE, overrides)
-    started = time.perf_counter()
-    outcome = run_case(case, Path(workdir) / f"{name}.h5")
-    wall = time.perf_counter() - started
+    outcome, wall = timed_run(case, Path(workdir) / f"{name}.h5")
     summary, metrics = outcome.summary, outcome.summary["metrics"]
     drop = metrics["drops"][0] if metrics["drops"] else None
     return {

@@ -12,15 +12,13 @@ Writes docs/benchmarks/tate.json and docs/benchmarks/tate.png.
 Usage: python benchmarks/tate.py [--only NAME ...] [--list]
 """
 import sys
-import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from engine.runner import run_case  # noqa: E402
 from engine.spec import load_case  # noqa: E402
-from named_runs import measure_named_runs  # noqa: E402
+from named_runs import measure_named_runs, timed_run  # noqa: E402
 
 CASE = ROOT / "cases" / "tate_check_3d.yaml"
 OUT = ROOT / "docs" / "benchmarks" / "tate.json"
@@ -58,9 +56,7 @@ def overrides_for(k, flow_factor, end_time, extra):
 def measure(name, k, flow_factor, end_time, extra, workdir):
     overrides = overrides_for(k, flow_factor, end_time, extra)
     case = load_case(CASE, overrides)
-    started = time.perf_counter()
-    outcome = run_case(case, Path(workdir) / f"{name}.h5")
-    wall = time.perf_counter() - started
+    outcome, wall = timed_run(case, Path(workdir) / f"{name}.h5")
     summary, metrics = outcome.summary, outcome.summary["metrics"]
     drop = metrics["drops"][0] if metrics["drops"] else None
     tate, corrected = metrics["tate_volume_m3"], metrics["harkins_brown_volume_m3"]

@@ -37,7 +37,7 @@ import numpy as np
 from numba import njit, prange
 
 from engine.kernels.neighbours import pair_offset
-from engine.terms.surface_curvature import _solve_in_place, fit_point, fitted_mean, tangents
+from engine.terms.surface_curvature import _solve_in_place, add_fit_point, fit_point, fitted_mean, tangents
 
 SITE_HEIGHT = 1.0     # a contact-line site is less than this many l0 above a wall's surface
 EDGE_REACH = 1.5      # ... and has a dry wall particle within this many l0
@@ -89,10 +89,7 @@ def _fit_plane(pos, period, start, index, i, surface, normals, radius, dim, nx, 
         basis[1] = u
         if size == 3:
             basis[2] = v
-        for p in range(size):
-            b[p] += w * basis[p] * h
-            for q in range(size):
-                a[p, q] += w * basis[p] * basis[q]
+        add_fit_point(a, b, basis, w, h, size)
         points += 1
     if points < size + 1 or not _solve_in_place(a, b, size):
         return np.zeros(0)

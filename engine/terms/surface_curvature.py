@@ -118,6 +118,16 @@ def fit_point(pos, period, start, index, i, m, surface, normals, radius, nx, ny,
     return dx / radius, dy / radius, dz / radius, (1.0 - r / radius) ** 2
 
 
+@njit(cache=True, inline="always")
+def add_fit_point(a, b, basis, w, h, size):
+    """Add a point of weight ``w``, value ``h`` and ``basis`` row to the normal equations a x = b of a weighted
+    least-squares fit (solved by :func:`_solve_in_place`)."""
+    for p in range(size):
+        b[p] += w * basis[p] * h
+        for q in range(size):
+            a[p, q] += w * basis[p] * basis[q]
+
+
 @njit(cache=True, parallel=True)
 def surface_curvature(pos, period, start, index, surface, normals, radius, largest):
     """Total curvature kappa (1/m; > 0 where the surface is convex) of every surface particle, zero elsewhere;
@@ -153,10 +163,7 @@ def surface_curvature(pos, period, start, index, surface, normals, radius, large
                 basis[3] = u * u
                 basis[4] = u * v
                 basis[5] = v * v
-            for p in range(size):
-                b[p] += w * basis[p] * h
-                for q in range(size):
-                    a[p, q] += w * basis[p] * basis[q]
+            add_fit_point(a, b, basis, w, h, size)
             points += 1
         if points < size + 1 or not _solve_in_place(a, b, size):
             kappa[i] = np.nan       # no fit: filled in from the neighbours by fill_unfitted
