@@ -79,10 +79,57 @@ class TubeWall:
         reaches = np.column_stack([(height > 0.0) | ((height > -l0) & (rho > self.outer - margin)), under_tip_face])
         return wetting, reaches
 
+    def keep_out(self, pos, vel, is_fluid):
+        """Put liquid that a step carried into the tube's solid back on its nearest face; returns how many
+        particles were moved (:func:`push_out_of_tube`)."""
+        return push_out_of_tube(pos, vel, is_fluid, self.inner, self.outer, self.tip, self.top)
+
     def holds(self, pos):
         """True for positions inside the tube's solid (its own wall particles)."""
         rho = np.sqrt((pos[:, :-1] ** 2).sum(axis=1))
         return (rho > self.inner) & (rho < self.outer) & (pos[:, -1] > self.tip) & (pos[:, -1] < self.top)
+
+
+@njit(cache=True, parallel=True)
+def push_out_of_tube(pos, vel, is_fluid, inner, outer, tip, top):
+    """Move every liquid particle whose centre lies in the tube's solid (inner < r < outer, tip < z < top) onto
+    the nearest of its faces (bore, outer wall or tip face) and take away its velocity into that face; returns
+    the count.
+
+    The solid is impermeable, but a wall of two layers of a cubic lattice is not: a particle fits in the middle
+    of a cube of wall sites, 0.87 l0 from each, where the collision (below 0.5 l0) does not act, and a thin wall
+    pushes with at most the liquid's own pressure (``gradient``'s cap). In a 3D catheter run hundreds of liquid
+    particles had crept into the wall within a second, and two of them, which the pair filter (the solid shrunk
+    by its margin) no longer let see each other, came to lie on top of each other and blew the run up
+    (docs/catheter.md)."""
+    n, dim = pos.shape
+    z = dim - 1
+    moved = np.zeros(n, dtype=np.int64)
+    for i in prange(n):
+        if not is_fluid[i] or not (tip < pos[i, z] < top):
+            continue
+        r = 0.0
+        for axis in range(z):
+            r += pos[i, axis] * pos[i, axis]
+        r = np.sqrt(r)
+        if not (inner < r < outer):
+            continue
+        to_bore, to_outer, to_tip = r - inner, outer - r, pos[i, z] - tip
+        if to_tip <= to_bore and to_tip <= to_outer:
+            pos[i, z] = tip
+            vel[i, z] = min(vel[i, z], 0.0)
+        else:
+            target, sign = (inner, -1.0) if to_bore < to_outer else (outer, 1.0)
+            into = 0.0          # the velocity into the face: along -sign r_hat
+            for axis in range(z):
+                into -= sign * vel[i, axis] * pos[i, axis] / r
+            for axis in range(z):
+                unit = pos[i, axis] / r
+                pos[i, axis] = target * unit
+                if into > 0.0:
+                    vel[i, axis] += into * sign * unit
+        moved[i] = 1
+    return moved.sum()
 
 
 @njit(cache=True, inline="always")

@@ -11,7 +11,7 @@ from engine.scene import build_scene
 from engine.scene.catheter import tube_radii
 from engine.simulate import Simulation
 from engine.spec import SpecError, load_case
-from engine.terms.walls import crosses_tube, drop_pairs_through_tube
+from engine.terms.walls import crosses_tube, drop_pairs_through_tube, push_out_of_tube
 from tests.conftest import CASES
 
 L0 = 1e-4
@@ -58,6 +58,42 @@ def test_the_filter_keeps_pairs_with_walls_and_drops_pairs_through_them():
     start, index = drop_pairs_through_tube(pos, nl.start, nl.index, kind, WALL, 2, INNER, OUTER, 0.0, TOP)
     neighbours = {i: set(index[start[i]:start[i + 1]]) for i in range(4)}
     assert neighbours[0] == {2, 3} and neighbours[1] == {2} and neighbours[2] == {0, 1, 3}
+
+
+@pytest.mark.parametrize("dimension", [2, 3])
+def test_liquid_in_the_tube_s_solid_goes_back_to_the_nearest_face(dimension):
+    """A liquid centre inside the wall is put on the nearest face (bore, outer wall, tip face) and loses its
+    velocity into that face, keeping the part along it; liquid outside the solid, and wall particles, stay."""
+    def point(x, z):
+        return [x, z] if dimension == 2 else [x * 0.6, x * 0.8, z]
+    pos = np.array([point(2.3 * L0, 8 * L0),      # just behind the bore's surface (r = 2 l0)
+                    point(4.6 * L0, 8 * L0),      # just behind the outer surface (r = 5 l0)
+                    point(3.5 * L0, 0.2 * L0),    # just above the tip's plane, inside the wall
+                    point(5.5 * L0, 8 * L0),      # a film outside: untouched
+                    point(1.0 * L0, 8 * L0),      # bore liquid: untouched
+                    point(3.5 * L0, 8 * L0)])     # a wall particle: untouched
+    radial = np.array(point(1.0, 0.0))
+    upward = np.array(point(0.0, 0.1))
+    vel = np.array([0.3 * radial + upward,                                 # outwards: into the wall
+                    -0.2 * radial,                                          # inwards: into the wall
+                    np.array(point(0.0, 0.4)),                              # upwards: into the tip face
+                    -radial, radial, radial], dtype=float)
+    before_pos, before_vel = pos.copy(), vel.copy()
+    fluid = np.array([True, True, True, True, True, False])
+    assert push_out_of_tube(pos, vel, fluid, INNER, OUTER, 0.0, TOP) == 3
+    radius = np.sqrt((pos[:, :-1] ** 2).sum(axis=1))
+    assert radius[0] == pytest.approx(INNER) and radius[1] == pytest.approx(OUTER)
+    assert pos[2, -1] == 0.0 and radius[2] == pytest.approx(3.5 * L0)
+    np.testing.assert_allclose(pos[:2, -1], before_pos[:2, -1])      # moved along the normal only
+    np.testing.assert_allclose(vel[0], upward, atol=1e-15)         # the part along the face stays
+    np.testing.assert_allclose(vel[1], 0.0, atol=1e-15)
+    np.testing.assert_allclose(vel[2], 0.0, atol=1e-15)
+    np.testing.assert_array_equal(pos[3:], before_pos[3:])
+    np.testing.assert_array_equal(vel[3:], before_vel[3:])
+    # moving out of the wall already: the position is corrected, the velocity kept
+    pos, vel = np.array([point(4.6 * L0, 8 * L0)]), np.array([0.2 * radial])
+    push_out_of_tube(pos, vel, np.array([True]), INNER, OUTER, 0.0, TOP)
+    np.testing.assert_allclose(vel[0], 0.2 * radial)
 
 
 def test_clusters_are_labelled_by_connection():
