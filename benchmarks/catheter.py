@@ -1,5 +1,6 @@
 """Catheter benchmark: run time per drop against drop-volume error, over resolution and time-step factor
-(issue 4; the ambient-model comparison is still to add).
+(issue 4; the ambient-model comparison is still to add). The grown rows are drops grown by injection from a
+pre-fill to detachment; the others are pre-filled drops, which measure the cost of a drop, not its volume.
 
 Each run is a shipped catheter case with overrides, stopped after its first drops. The volume error is taken
 against the finest run of the same dimension and against the experiment (1.80e-8 m^3, 3D only; a planar 2D
@@ -28,6 +29,10 @@ RUNS = {
     "3d-l0-1.67e-4-c2-0.1": ("catheter_coarse_3d.yaml", []),
     "3d-l0-1.67e-4-c2-0.05": ("catheter_coarse_3d.yaml", ["numerics.time_step.viscous_capillary=0.05"]),
     "3d-l0-1.25e-4-c2-0.1": ("catheter_coarse_3d.yaml", ["numerics.l0=1.25e-4"]),
+    "3d-grown-l0-1.67e-4-c2-0.1": ("catheter_grown_3d.yaml", []),
+    "3d-grown-l0-1.67e-4-half-step": ("catheter_grown_3d.yaml", [      # every time-step factor halved
+        "numerics.time_step.cfl=0.1", "numerics.time_step.acceleration=0.125", "numerics.time_step.capillary=0.125",
+        "numerics.time_step.viscous_capillary=0.05"]),
     "2d-l0-1.25e-4-c2-0.1": ("catheter_planar_2d.yaml", []),
     "2d-l0-1e-4-c2-0.1": ("catheter_planar_2d.yaml", ["numerics.l0=1e-4"]),
 }
