@@ -89,7 +89,7 @@ def plot(runs, path):
         if not shown:
             ax.text(0.5, 0.5, f"no drop has grown to detachment yet\n({len(runs)} run(s) measured: "
                     f"docs/benchmarks/catheter.json)", ha="center", va="center", transform=ax.transAxes)
-        else:
+        elif max(r["wall_time_per_drop_s"] for r in shown) > 10 * min(r["wall_time_per_drop_s"] for r in shown):
             ax.set_xscale("log")
         ax.set_xlabel("wall time per drop (s, 2 cores)")
         ax.set_ylabel("|drop volume error| (%)")

@@ -7,7 +7,8 @@ One step, in the order of the semi-implicit MPS algorithm:
 2. collisions of close pairs, number density n* and free-surface flags at r*;
 3. pressure Poisson equation with the mixed source, solved warm-started; the free surface holds P = 0, or the
    Young-Laplace jump with the surface-pressure tension model;
-4. corrector: u = u* - (dt/rho) grad P, r = r* + dt (u - u*).
+4. corrector: u = u* - (dt/rho) grad P, r = r* + dt (u - u*); liquid that a step carried into a catheter's
+   wall goes back onto the wall's face (engine/terms/walls.py).
 
 Observers are told of the start, of every step (with its health), of every output frame and of
 the end. A step that produces non-finite values, loses particles from the domain or whose

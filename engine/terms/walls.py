@@ -8,7 +8,8 @@ surface (half a spacing in front of the first wall layer) instead of on the wall
 the plain MPS Laplacian would do (a 28 % error in the Poiseuille peak speed at re = 3.1).
 
 A catheter's wall is thinner than the kernel radius: :class:`TubeWall` removes the pairs that would
-interact through it.
+interact through it (PHYSICS 1, catheter caveat), and puts liquid that a step carried into its solid back on
+the solid's face.
 """
 from dataclasses import dataclass
 
