@@ -46,7 +46,8 @@ def measure(name, case_file, overrides, workdir):
     return {
         "name": name, "case": case_file, "overrides": overrides, "status": outcome.status, "reason": outcome.reason,
         "dim": case.numerics.dimension, "l0": case.numerics.l0, "ambient": case.ambient_model,
-        "viscous_capillary": case.numerics.time_step.viscous_capillary, "particles": summary["particles"],
+        "viscous_capillary": case.numerics.time_step.viscous_capillary,
+        "time_step": case.numerics.time_step.model_dump(), "particles": summary["particles"],
         "steps": summary["steps"], "sim_time_s": summary["sim_time_s"], "wall_time_s": wall, "drops": drops,
         "steps_per_drop": summary["steps"] / drops if drops else None,
         "wall_time_per_drop_s": wall / drops if drops else None,
@@ -61,17 +62,17 @@ def measure(name, case_file, overrides, workdir):
 
 
 def add_errors(runs):
-    """Volume error against the finest completed run of each dimension, and against the experiment (3D), for
-    drops that grew: a drop that is the whole pre-fill falling off (the quick preview's) measures the cost of a
-    drop, not its volume."""
-    for dim in (2, 3):
-        done = [r for r in runs if r["dim"] == dim and r["mean_drop_volume_m3"] and not r.get("drop_is_prefill")]
-        if not done:
-            continue
-        finest = min(done, key=lambda r: (r["l0"], r["viscous_capillary"]))
-        for r in done:
+    """Volume error against the finest completed run of the same case file (smallest spacing, then shortest mean
+    step), and against the experiment (3D), for drops that grew: a drop that is the whole pre-fill falling off
+    (the quick preview's) measures the cost of a drop, not its volume."""
+    done = [r for r in runs if r["mean_drop_volume_m3"] and not r.get("drop_is_prefill")]
+    for case_file in {r["case"] for r in done}:
+        same = [r for r in done if r["case"] == case_file]
+        finest = min(same, key=lambda r: (r["l0"], r["sim_time_s"] / r["steps"]))
+        for r in same:
+            r["reference_run"] = finest["name"]
             r["volume_error_vs_finest"] = r["mean_drop_volume_m3"] / finest["mean_drop_volume_m3"] - 1.0
-            if dim == 3:
+            if r["dim"] == 3:
                 r["volume_error_vs_experiment"] = r["mean_drop_volume_m3"] / EXPERIMENT_VOLUME_M3 - 1.0
 
 
@@ -80,7 +81,7 @@ def plot(runs, path):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
-    for ax, key, title in ((axes[0], "volume_error_vs_finest", "against the finest run"),
+    for ax, key, title in ((axes[0], "volume_error_vs_finest", "against the finest run of the same case"),
                            (axes[1], "volume_error_vs_experiment", "against the experiment (3D)")):
         shown = [r for r in runs if r.get(key) is not None and r["wall_time_per_drop_s"]]
         for r in shown:

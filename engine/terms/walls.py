@@ -93,19 +93,21 @@ class TubeWall:
 
 @njit(cache=True, parallel=True)
 def push_out_of_tube(pos, vel, is_fluid, inner, outer, tip, top):
-    """Move every liquid particle whose centre lies in the tube's solid (inner < r < outer, tip < z < top) onto
-    the nearest of its faces (bore, outer wall or tip face) and take away its velocity into that face; returns
-    the count.
+    """Move every fluid particle whose centre lies in the tube's solid (inner < r < outer, tip < z < top; m) onto
+    the nearest of its faces, the bore, the outer wall or the tip face, and take away its velocity (m/s) into that
+    face, keeping the part along it; returns how many were moved. The top face is never the nearest: it lies above
+    the modelled liquid.
 
     The solid is impermeable, but a wall of two layers of a cubic lattice is not: a particle fits in the middle
     of a cube of wall sites, 0.87 l0 from each, where the collision (below 0.5 l0) does not act, and a thin wall
     pushes with at most the liquid's own pressure (``gradient``'s cap). In a 3D catheter run hundreds of liquid
     particles had crept into the wall within a second, and two of them, which the pair filter (the solid shrunk
     by its margin) no longer let see each other, came to lie on top of each other and blew the run up
-    (docs/catheter.md)."""
+    (docs/catheter.md). A particle put on a face is outside the solid for :meth:`TubeWall.holds` and the pair
+    filter alike (rounding may leave it a hair inside; the next step puts it back)."""
     n, dim = pos.shape
     z = dim - 1
-    moved = np.zeros(n, dtype=np.int64)
+    moved = 0
     for i in prange(n):
         if not is_fluid[i] or not (tip < pos[i, z] < top):
             continue
@@ -120,17 +122,18 @@ def push_out_of_tube(pos, vel, is_fluid, inner, outer, tip, top):
             pos[i, z] = tip
             vel[i, z] = min(vel[i, z], 0.0)
         else:
-            target, sign = (inner, -1.0) if to_bore < to_outer else (outer, 1.0)
-            into = 0.0          # the velocity into the face: along -sign r_hat
+            # the face's normal out of the solid is outward * r_hat: -r_hat on the bore, +r_hat on the outer wall
+            target, outward = (inner, -1.0) if to_bore < to_outer else (outer, 1.0)
+            into = 0.0
             for axis in range(z):
-                into -= sign * vel[i, axis] * pos[i, axis] / r
+                into -= outward * vel[i, axis] * pos[i, axis] / r
             for axis in range(z):
                 unit = pos[i, axis] / r
                 pos[i, axis] = target * unit
                 if into > 0.0:
-                    vel[i, axis] += into * sign * unit
-        moved[i] = 1
-    return moved.sum()
+                    vel[i, axis] += into * outward * unit
+        moved += 1
+    return moved
 
 
 @njit(cache=True, inline="always")

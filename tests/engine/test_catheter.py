@@ -64,36 +64,53 @@ def test_the_filter_keeps_pairs_with_walls_and_drops_pairs_through_them():
 def test_liquid_in_the_tube_s_solid_goes_back_to_the_nearest_face(dimension):
     """A liquid centre inside the wall is put on the nearest face (bore, outer wall, tip face) and loses its
     velocity into that face, keeping the part along it; liquid outside the solid, and wall particles, stay."""
-    def point(x, z):
-        return [x, z] if dimension == 2 else [x * 0.6, x * 0.8, z]
+    def point(x, z, across=0.0):      # x along the radial direction (0.6, 0.8) in 3D, ``across`` at right angles
+        return [x, z] if dimension == 2 else [x * 0.6 - across * 0.8, x * 0.8 + across * 0.6, z]
     pos = np.array([point(2.3 * L0, 8 * L0),      # just behind the bore's surface (r = 2 l0)
                     point(4.6 * L0, 8 * L0),      # just behind the outer surface (r = 5 l0)
                     point(3.5 * L0, 0.2 * L0),    # just above the tip's plane, inside the wall
+                    point(2.4 * L0, 8 * L0),      # behind the bore's surface, moving back into the bore
                     point(5.5 * L0, 8 * L0),      # a film outside: untouched
                     point(1.0 * L0, 8 * L0),      # bore liquid: untouched
+                    point(3.5 * L0, -0.2 * L0),   # under the tip face: untouched
                     point(3.5 * L0, 8 * L0)])     # a wall particle: untouched
-    radial = np.array(point(1.0, 0.0))
-    upward = np.array(point(0.0, 0.1))
-    vel = np.array([0.3 * radial + upward,                                 # outwards: into the wall
-                    -0.2 * radial,                                          # inwards: into the wall
-                    np.array(point(0.0, 0.4)),                              # upwards: into the tip face
-                    -radial, radial, radial], dtype=float)
+    radial, upward, across = (np.array(point(1.0, 0.0)), np.array(point(0.0, 0.1)),
+                              np.array(point(0.0, 0.0, 0.05)))
+    vel = np.array([0.3 * radial + upward + across,       # outwards: into the wall, with parts along the face
+                    -0.2 * radial + across,                # inwards: into the wall
+                    np.array(point(0.1, 0.4, 0.05)),       # upwards: into the tip face, and along it
+                    -0.1 * radial + upward,                # back into the bore: kept
+                    -radial, radial, radial, radial], dtype=float)
     before_pos, before_vel = pos.copy(), vel.copy()
-    fluid = np.array([True, True, True, True, True, False])
-    assert push_out_of_tube(pos, vel, fluid, INNER, OUTER, 0.0, TOP) == 3
+    fluid = np.array([True] * 7 + [False])
+    assert push_out_of_tube(pos, vel, fluid, INNER, OUTER, 0.0, TOP) == 4
     radius = np.sqrt((pos[:, :-1] ** 2).sum(axis=1))
     assert radius[0] == pytest.approx(INNER) and radius[1] == pytest.approx(OUTER)
+    assert radius[3] == pytest.approx(INNER)
     assert pos[2, -1] == 0.0 and radius[2] == pytest.approx(3.5 * L0)
-    np.testing.assert_allclose(pos[:2, -1], before_pos[:2, -1])      # moved along the normal only
-    np.testing.assert_allclose(vel[0], upward, atol=1e-15)         # the part along the face stays
-    np.testing.assert_allclose(vel[1], 0.0, atol=1e-15)
-    np.testing.assert_allclose(vel[2], 0.0, atol=1e-15)
-    np.testing.assert_array_equal(pos[3:], before_pos[3:])
-    np.testing.assert_array_equal(vel[3:], before_vel[3:])
-    # moving out of the wall already: the position is corrected, the velocity kept
-    pos, vel = np.array([point(4.6 * L0, 8 * L0)]), np.array([0.2 * radial])
+    np.testing.assert_allclose(pos[[0, 1, 3], -1], before_pos[[0, 1, 3], -1])      # moved along the normal only
+    np.testing.assert_allclose(vel[0], upward + across, atol=1e-15)
+    np.testing.assert_allclose(vel[1], across, atol=1e-15)
+    np.testing.assert_allclose(vel[2], point(0.1, 0.0, 0.05), atol=1e-15)
+    np.testing.assert_allclose(vel[3], before_vel[3])
+    np.testing.assert_array_equal(pos[4:], before_pos[4:])
+    np.testing.assert_array_equal(vel[4:], before_vel[4:])
+    # a tip-face particle already moving down keeps its velocity
+    pos, vel = np.array([point(3.5 * L0, 0.2 * L0)]), np.array([point(0.1, -0.4)])
     push_out_of_tube(pos, vel, np.array([True]), INNER, OUTER, 0.0, TOP)
-    np.testing.assert_allclose(vel[0], 0.2 * radial)
+    np.testing.assert_allclose(vel[0], point(0.1, -0.4))
+
+
+def test_a_catheter_step_keeps_liquid_out_of_the_wall():
+    """The time loop applies the constraint: liquid put inside the tube's wall is outside it after one step."""
+    case = load_case(CASES / "catheter_planar_2d.yaml", ["numerics.end_time=1e-4", "numerics.output_interval=1e-4"])
+    sim = Simulation(case, build_scene(case))
+    tube, p = sim.tube, sim.particles
+    liquid = np.nonzero((p.kind == FLUID) & (p.position[:, 1] > 10 * case.numerics.l0))[0][:3]   # bore liquid
+    p.position[liquid, 0] = np.sign(p.position[liquid, 0] + 1e-12) * 0.5 * (tube.inner + tube.outer)
+    sim.begin_step()
+    sim.step(1e-5)
+    assert not tube.holds(p.position[p.kind == FLUID]).any()
 
 
 def test_clusters_are_labelled_by_connection():
