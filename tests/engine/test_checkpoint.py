@@ -65,8 +65,11 @@ def test_a_resumed_catheter_run_gives_the_same_drop(tmp_path):
     assert again[0]["time_s"] == pytest.approx(drops[0]["time_s"], rel=0.01)
     assert resumed.summary["metrics"]["mass_balance_error_rel"] == \
         pytest.approx(whole.summary["metrics"]["mass_balance_error_rel"], abs=1e-3)
-    with h5py.File(tmp_path / "part.h5", "r") as f:
-        assert len(f["events"]) == 1 and f.attrs["resumed"] == 1
+    with h5py.File(tmp_path / "whole.h5", "r") as f:
+        whole_events = f["events"]["kind"].tolist()
+    with h5py.File(tmp_path / "part.h5", "r") as f:       # each event once: none written twice by the resume
+        assert f["events"]["kind"].tolist() == whole_events and f.attrs["resumed"] == 1
+    assert whole_events.count(b"detachment") == 1
 
 
 def test_a_resumed_sessile_drop_keeps_its_contact_line(tmp_path):

@@ -88,5 +88,6 @@ def test_drop_events_reach_the_store_the_stream_the_file_and_the_summary(serve):
     drops = done["summary"]["metrics"]["drops"]
     assert drops[0]["volume_m3"] == pytest.approx(detached[0]["volume_m3"])
     with h5py.File(server.data_dir / "results" / f"{job['id']}.h5", "r") as f:
-        assert f["events"]["kind"].tolist() == [b"detachment"]
-        assert f["events"]["time_s"][0] == pytest.approx(detached[0]["time_s"])
+        kinds = f["events"]["kind"].tolist()     # every streamed event (satellites too) is in the file, once
+        assert [kind.decode() for kind in kinds] == [e["kind"] for e in events]
+        assert f["events"]["time_s"][kinds.index(b"detachment")] == pytest.approx(detached[0]["time_s"])

@@ -60,7 +60,7 @@ def test_jobs_run_on_two_rq_workers_with_progress_events_result_and_delete(clust
     assert pids <= {str(first.pid), str(second.pid)} and len(pids) == 2        # both workers took jobs
     assert all(job["progress"] == 1 and job["summary"]["status"] == "completed" for job in done)
     events = server.call("GET", f"/jobs/{drip['id']}/events")[1]
-    assert [e["kind"] for e in events] == ["detachment"] and done[-1]["drops"] == 1
+    assert [e["kind"] for e in events].count("detachment") == 1 and done[-1]["drops"] == 1
     status, body = server.call("GET", f"/jobs/{jobs[0]['id']}/result", raw=True)
     (tmp_path / "r.h5").write_bytes(body)
     with ResultFile(tmp_path / "r.h5") as result:

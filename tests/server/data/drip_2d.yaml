@@ -1,7 +1,9 @@
 kind: catheter_injection
 # A test of the drop-event pipeline, not a validation: water in air, pre-filled above the planar critical
 # size (2 sigma/(rho g) = 1.47e-5 m^2) on a tube that water does not wet (Young 106 deg), so the drop falls
-# off within a few hundred steps and one detachment event comes quickly.
+# off within a few hundred steps and one detachment event comes quickly. As it goes it leaves two one-particle
+# satellites on the tip face (since liquid is kept out of the tube's solid), so the events are two satellites
+# and one detachment.
 description: water dripping in air (test of the drop events)
 liquid: water
 ambient: {name: air, density: 1.2, viscosity: 1.8e-5, surface_energy: 0.0}
