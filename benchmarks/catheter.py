@@ -3,7 +3,7 @@
 pre-fill to detachment; the others are pre-filled drops, which measure the cost of a drop, not its volume.
 
 Each run is a shipped catheter case with overrides, stopped after its first drops. The volume error is taken
-against the finest run of the same dimension and against the experiment (1.80e-8 m^3, 3D only; a planar 2D
+against the finest run of the same case file and against the experiment (1.80e-8 m^3, 3D only; a planar 2D
 drop has no experimental counterpart, docs/catheter.md). Runs are saved one by one, so an interrupted
 benchmark keeps what it measured.
 
