@@ -108,7 +108,7 @@ class Simulation:
         self.walls_one_sided = self.surface_pressure
         self.inflow = scene.inflow
         self.shifting = Shifting(numerics) if numerics.shifting.method != "none" else None
-        tube = self.tube = scene.tube
+        tube = scene.tube
         # A wall thinner than the kernel (the catheter) has liquid on one side and nothing, or other liquid, on
         # the other: its particles (``thin_wall``) are never a free surface and their density source is only
         # ever positive, so a dry side neither pins P = 0 beside the bore nor sucks liquid through the wall,
@@ -300,8 +300,8 @@ class Simulation:
         p.position[fluid] += dt * correction
         if self.shifting is not None:
             p.position += self.shifting.displacements(self)
-        if self.tube is not None:
-            self.tube.keep_out(p.position, p.velocity, fluid)
+        if self.thin_walls:
+            self.scene.tube.keep_out(p.position, p.velocity, fluid)
         self._wrap()
 
         speed = np.sqrt((p.velocity[fluid] ** 2).sum(axis=1))

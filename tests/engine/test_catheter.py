@@ -105,7 +105,7 @@ def test_a_catheter_step_keeps_liquid_out_of_the_wall():
     """The time loop applies the constraint: liquid put inside the tube's wall is outside it after one step."""
     case = load_case(CASES / "catheter_planar_2d.yaml", ["numerics.end_time=1e-4", "numerics.output_interval=1e-4"])
     sim = Simulation(case, build_scene(case))
-    tube, p = sim.tube, sim.particles
+    tube, p = sim.scene.tube, sim.particles
     liquid = np.nonzero((p.kind == FLUID) & (p.position[:, 1] > 10 * case.numerics.l0))[0][:3]   # bore liquid
     p.position[liquid, 0] = np.sign(p.position[liquid, 0] + 1e-12) * 0.5 * (tube.inner + tube.outer)
     sim.begin_step()
