@@ -33,6 +33,7 @@ RUNS = {
     "3d-grown-l0-1.67e-4-half-step": ("catheter_grown_3d.yaml", [      # every time-step factor halved
         "numerics.time_step.cfl=0.1", "numerics.time_step.acceleration=0.125", "numerics.time_step.capillary=0.125",
         "numerics.time_step.viscous_capillary=0.05"]),
+    "3d-grown-l0-1.67e-4-c2-0.1-three-drops": ("catheter_grown_3d.yaml", ["stop_after_drops=3", "numerics.end_time=40"]),
     "2d-l0-1.25e-4-c2-0.1": ("catheter_planar_2d.yaml", []),
     "2d-l0-1e-4-c2-0.1": ("catheter_planar_2d.yaml", ["numerics.l0=1e-4"]),
 }
@@ -52,7 +53,7 @@ def measure(name, case_file, overrides, workdir):
         "steps_per_drop": summary["steps"] / drops if drops else None,
         "wall_time_per_drop_s": wall / drops if drops else None,
         "mean_drop_volume_m3": metrics["mean_drop_volume_m3"], "mean_drop_interval_s": metrics["mean_drop_interval_s"],
-        "first_drop": metrics["drops"][0] if drops else None,
+        "drop_events": metrics["drops"],      # every detachment: time, volume, interval, tube contact angle
         "prefill_volume_m3": case.prefill_volume,
         # the first drop fell before injection had added 5 % to the pre-fill: it is the pre-fill falling off
         "drop_is_prefill": bool(drops) and case.flow_rate() * metrics["drops"][0]["time_s"] < 0.05 * case.prefill_volume,

@@ -1,9 +1,11 @@
 """Named benchmark runs that are kept between invocations (benchmarks/catheter.py, tate.py, pendant_hold.py).
 
 ``--list`` shows the runs, ``--only NAME ...`` remeasures some and keeps the others' rows from the JSON file,
-and every row is saved as soon as it is measured, so an interrupted benchmark keeps what it measured.
+``--keep DIR`` keeps the result files in DIR for later diagnostics, and every row is saved as soon as it is
+measured, so an interrupted benchmark keeps what it measured.
 """
 import argparse
+import contextlib
 import json
 import tempfile
 import time
@@ -36,6 +38,8 @@ def measure_named_runs(description, names, describe, measure, report, out, plot,
     parser.add_argument("--only", nargs="*", choices=list(names), metavar="NAME",
                         help="names of the runs to (re)measure; the others are kept")
     parser.add_argument("--list", action="store_true", help="list the runs and exit")
+    parser.add_argument("--keep", metavar="DIR", help="write the runs' result files into DIR and keep them "
+                        "(default: a scratch directory that is removed at the end)")
     args = parser.parse_args()
     if args.list:
         for name in names:
@@ -43,7 +47,7 @@ def measure_named_runs(description, names, describe, measure, report, out, plot,
         return None
     previous = json.loads(out.read_text())["runs"] if out.exists() else []
     rows = {r["name"]: r for r in previous if r["name"] in names}
-    with tempfile.TemporaryDirectory() as workdir:
+    with (contextlib.nullcontext(args.keep) if args.keep else tempfile.TemporaryDirectory()) as workdir:
         for name in names:
             if args.only is not None and name not in args.only:
                 continue

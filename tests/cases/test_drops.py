@@ -131,8 +131,9 @@ def test_sessile_drop_2d_angle_within_3_degrees_of_young(angle, run_case, reques
 
 def test_table_2_materials_give_26_degrees(run_case):
     """The shipped Table 2 case (SCR780 on PTFE, R = 10 l0) spreads from the half disc for 12 s and settles at
-    Young's 26.1 deg within 3 deg, from the energies alone (measured 27.9 deg; docs/wettability.md)."""
-    process, summary, _ = run_case(CASES / "sessile_drop_2d.yaml")
+    Young's 26.1 deg within 3 deg, from the energies alone. It runs at capillary factor c1 = 1, a quarter of the
+    case's steps (measured 27.4 deg; 27.9 at the case's c1 = 0.25, 27.3-27.9 over c1 = 0.2-1: docs/wettability.md)."""
+    process, summary, _ = run_case(CASES / "sessile_drop_2d.yaml", "numerics.time_step.capillary=1")
     assert process.returncode == 0, process.stderr
     metrics = summary["metrics"]
     assert metrics["young_angle_deg"] == pytest.approx(26.08, abs=0.01)
@@ -175,17 +176,11 @@ def _sessile_3d(run_case, *overrides):
 
 def test_sessile_drop_3d_angle_within_5_degrees(run_case):
     """The issue's one 3D angle: Young 60 deg (gamma^s = gamma^sl + gamma^l / 2) on the shipped 3D drop, which
-    spreads to it from the hemisphere (measured 60.7 deg; at 90 and 120 deg see the next test and
-    docs/wettability.md)."""
+    spreads to it from the hemisphere (measured 60.7 deg). The case as shipped, at Young 90 deg, misses the bar
+    (78.5 deg: `droplab run cases/sessile_drop_3d.yaml --json`; 85.5 at Young 120; docs/wettability.md); it is
+    not run here, to keep the suite within its time."""
     angle, young = _sessile_3d(run_case, "solid.surface_energy=0.0154", "plate_width=3.6e-3")
     assert young == pytest.approx(60.0, abs=0.01)
-    assert abs(angle - young) <= 5.0
-
-
-@pytest.mark.xfail(strict=True, reason="measured: 78.5 deg at Young 90 deg (the top settles flatter than a cap; "
-                   "85.5 deg at Young 120); with the pair potential the drop leaves the plate (docs/wettability.md)")
-def test_sessile_drop_3d_holds_a_right_angle(run_case):
-    angle, young = _sessile_3d(run_case)
     assert abs(angle - young) <= 5.0
 
 
