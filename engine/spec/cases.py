@@ -433,9 +433,11 @@ class CatheterInjectionCase(CaseBase):
         "potential", description="How the tension acts (as for the drop kinds): potential, the inter-particle "
         "potential of PHYSICS 3 with the tube joining it through the wettability model, or surface_pressure, the "
         "Young-Laplace jump sigma kappa held by the free surface, with the tube acting through the unbalanced Young "
-        "force on the contact line (reduced_gravity only, as it needs a free surface). Measured: it holds a "
-        "pre-filled drop to 0.78-0.91 times Tate's volume, where the potential holds 0.52-0.78, but a growing drop "
-        "climbs the tube and is not stable yet (docs/catheter.md).")
+        "force on the contact line (reduced_gravity only, as it needs a free surface). Measured (docs/catheter.md): "
+        "a drop grown with it from a 1.0e-8 m^3 pre-fill detaches at 1.97e-8 m^3, 9 % above the experiment, "
+        "where with the potential the volume a drop falls at follows the time step; from the paper's small pre-fill the "
+        "liquid climbs the tube as a collar first. The default stays potential until the quick preview and the "
+        "service's tests are remeasured with the surface pressure.")
 
     has_tension: ClassVar[bool] = True
 
