@@ -8,7 +8,7 @@ drop has no experimental counterpart, docs/catheter.md). Runs are saved one by o
 benchmark keeps what it measured.
 
 Writes docs/benchmarks/catheter.json and docs/benchmarks/catheter.png.
-Usage: python benchmarks/catheter.py [--only NAME ...] [--list]
+Usage: python benchmarks/catheter.py [--only NAME ...] [--list] [--keep DIR [--resume]]
 """
 import sys
 from pathlib import Path
@@ -17,7 +17,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from engine.spec import load_case  # noqa: E402
-from named_runs import measure_named_runs, timed_run, write_runs  # noqa: E402
+from named_runs import measure_named_runs, write_runs  # noqa: E402
 
 EXPERIMENT_VOLUME_M3, EXPERIMENT_INTERVAL_S = 1.80e-8, 10.48
 OUT = ROOT / "docs" / "benchmarks" / "catheter.json"
@@ -40,9 +40,9 @@ RUNS = {
 }
 
 
-def measure(name, case_file, overrides, workdir):
+def measure(name, case_file, overrides, folder):
     case = load_case(ROOT / "cases" / case_file, overrides)
-    outcome, wall = timed_run(case, Path(workdir) / f"{name}.h5")
+    outcome, wall = folder.run(case, name)
     summary, metrics = outcome.summary, outcome.summary["metrics"]
     drops = len(metrics["drops"])
     return {
@@ -109,7 +109,7 @@ def save(rows):
 def main():
     measure_named_runs(
         __doc__.splitlines()[0], list(RUNS), lambda name: f"{RUNS[name][0]} {' '.join(RUNS[name][1])}",
-        lambda name, workdir: measure(name, *RUNS[name], workdir),
+        lambda name, folder: measure(name, *RUNS[name], folder),
         lambda r: (f"{r['status']} {r['reason']}: {r['drops']} drops, volume {r['mean_drop_volume_m3']}, "
                    f"{r['wall_time_s']:.0f} s wall, {r['steps']} steps"),
         OUT, plot, save)

@@ -10,7 +10,7 @@ inertial capillary step (c2 = 0), the time-step check, and two at l0 = 1.25e-4 m
 (docs/catheter.md, "The surface pressure on the catheter").
 
 Writes docs/benchmarks/pendant_hold.json and docs/benchmarks/pendant_hold.png.
-Usage: python benchmarks/pendant_hold.py [--only NAME ...] [--list]
+Usage: python benchmarks/pendant_hold.py [--only NAME ...] [--list] [--keep DIR [--resume]]
 """
 import sys
 from pathlib import Path
@@ -19,7 +19,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from engine.spec import load_case  # noqa: E402
-from named_runs import measure_named_runs, timed_run  # noqa: E402
+from named_runs import measure_named_runs  # noqa: E402
 
 CASE = ROOT / "cases" / "catheter_preview_3d.yaml"
 OUT = ROOT / "docs" / "benchmarks" / "pendant_hold.json"
@@ -45,10 +45,10 @@ def overrides_for(model, volume, extra):
             "numerics.end_time=1.0", "numerics.output_interval=0.05", *extra]
 
 
-def measure(name, model, volume, extra, workdir):
+def measure(name, model, volume, extra, folder):
     overrides = overrides_for(model, volume, extra)
     case = load_case(CASE, overrides)
-    outcome, wall = timed_run(case, Path(workdir) / f"{name}.h5")
+    outcome, wall = folder.run(case, name)
     summary, metrics = outcome.summary, outcome.summary["metrics"]
     drop = metrics["drops"][0] if metrics["drops"] else None
     return {
@@ -95,7 +95,7 @@ def plot(runs, path):
 def main():
     measure_named_runs(
         __doc__.splitlines()[0], list(RUNS), lambda name: " ".join(overrides_for(*RUNS[name])),
-        lambda name, workdir: measure(name, *RUNS[name], workdir),
+        lambda name, folder: measure(name, *RUNS[name], folder),
         lambda r: (f"{r['status']} {r['reason']}: {'hangs' if r['hangs'] else 'falls at'} "
                    f"{'' if r['hangs'] else r['fall_time_s']} ({r['volume_over_tate']:.2f} x Tate), "
                    f"{r['wall_time_s']:.0f} s wall, {r['steps']} steps"),

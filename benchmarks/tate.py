@@ -9,7 +9,7 @@ tension only. Runs are saved one by one, so an
 interrupted benchmark keeps what it measured (docs/catheter.md, "Tate's law").
 
 Writes docs/benchmarks/tate.json and docs/benchmarks/tate.png.
-Usage: python benchmarks/tate.py [--only NAME ...] [--list]
+Usage: python benchmarks/tate.py [--only NAME ...] [--list] [--keep DIR [--resume]]
 """
 import sys
 from pathlib import Path
@@ -18,7 +18,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from engine.spec import load_case  # noqa: E402
-from named_runs import measure_named_runs, timed_run  # noqa: E402
+from named_runs import measure_named_runs  # noqa: E402
 
 CASE = ROOT / "cases" / "tate_check_3d.yaml"
 OUT = ROOT / "docs" / "benchmarks" / "tate.json"
@@ -53,10 +53,10 @@ def overrides_for(k, flow_factor, end_time, extra):
             f"numerics.end_time={end_time!r}", *extra]
 
 
-def measure(name, k, flow_factor, end_time, extra, workdir):
+def measure(name, k, flow_factor, end_time, extra, folder):
     overrides = overrides_for(k, flow_factor, end_time, extra)
     case = load_case(CASE, overrides)
-    outcome, wall = timed_run(case, Path(workdir) / f"{name}.h5")
+    outcome, wall = folder.run(case, name)
     summary, metrics = outcome.summary, outcome.summary["metrics"]
     drop = metrics["drops"][0] if metrics["drops"] else None
     tate, corrected = metrics["tate_volume_m3"], metrics["harkins_brown_volume_m3"]
@@ -132,7 +132,7 @@ def plot(runs, path):
 def main():
     measure_named_runs(
         __doc__.splitlines()[0], list(RUNS), lambda name: " ".join(overrides_for(*RUNS[name])),
-        lambda name, workdir: measure(name, *RUNS[name], workdir),
+        lambda name, folder: measure(name, *RUNS[name], folder),
         lambda r: (f"{r['status']} {r['reason']}: volume {r['drop_volume_m3']} m^3 at {r['drop_time_s']} s, "
                    f"{r['volume_over_tate']} x Tate, {r['volume_over_harkins_brown']} x Harkins-Brown, "
                    f"{r['wall_time_s']:.0f} s wall, {r['steps']} steps"),
