@@ -33,8 +33,10 @@ RUNS = {
     "3d-grown-l0-1.67e-4-half-step": ("catheter_grown_3d.yaml", [      # every time-step factor halved
         "numerics.time_step.cfl=0.1", "numerics.time_step.acceleration=0.125", "numerics.time_step.capillary=0.125",
         "numerics.time_step.viscous_capillary=0.05"]),
-    # about 4 hours here (a collar takes the flow after the first drop): not measured to the end yet (docs/catheter.md)
-    "3d-grown-l0-1.67e-4-c2-0.1-three-drops": ("catheter_grown_3d.yaml", ["stop_after_drops=3", "numerics.end_time=60"]),
+    # three hours or more here (a collar takes the flow after the first drop), so it is measured in parts
+    # (--keep DIR --resume); not measured to the end yet (docs/catheter.md)
+    "3d-grown-l0-1.67e-4-c2-0.1-three-drops": ("catheter_grown_3d.yaml",
+                                               ["stop_after_drops=3", "numerics.end_time=60"]),
     "2d-l0-1.25e-4-c2-0.1": ("catheter_planar_2d.yaml", []),
     "2d-l0-1e-4-c2-0.1": ("catheter_planar_2d.yaml", ["numerics.l0=1e-4"]),
 }
@@ -59,15 +61,18 @@ def measure(name, case_file, overrides, folder):
         # the first drop fell before injection had added 5 % to the pre-fill: it is the pre-fill falling off
         "drop_is_prefill": bool(drops) and case.flow_rate() * metrics["drops"][0]["time_s"] < 0.05 * case.prefill_volume,
         "mass_balance_error_rel": metrics["mass_balance_error_rel"],
-        "ms_per_step": {k: 1e3 * v / max(1, summary["steps"]) for k, v in summary["timing_s"].items()},
+        "ms_per_step": None if summary["timing_s"] is None else
+        {k: 1e3 * v / max(1, summary["steps"]) for k, v in summary["timing_s"].items()},
+        "parts": summary["parts"],      # the build and wall time of each invocation
     }
 
 
 def add_errors(runs):
     """Volume error against the finest completed run of the same case file (smallest spacing, then shortest mean
-    step), and against the experiment (3D), for drops that grew: a drop that is the whole pre-fill falling off
-    (the quick preview's) measures the cost of a drop, not its volume."""
-    done = [r for r in runs if r["mean_drop_volume_m3"] and not r.get("drop_is_prefill")]
+    step), and against the experiment (3D), for completed runs whose drops grew: a drop that is the whole pre-fill
+    falling off (the quick preview's) measures the cost of a drop, not its volume."""
+    done = [r for r in runs
+            if r["status"] == "completed" and r["mean_drop_volume_m3"] and not r.get("drop_is_prefill")]
     for case_file in {r["case"] for r in done}:
         same = [r for r in done if r["case"] == case_file]
         finest = min(same, key=lambda r: (r["l0"], r["sim_time_s"] / r["steps"]))

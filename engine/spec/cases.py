@@ -434,10 +434,11 @@ class CatheterInjectionCase(CaseBase):
         "potential of PHYSICS 3 with the tube joining it through the wettability model, or surface_pressure, the "
         "Young-Laplace jump sigma kappa held by the free surface, with the tube acting through the unbalanced Young "
         "force on the contact line (reduced_gravity only, as it needs a free surface). Measured (docs/catheter.md): "
-        "a drop grown with it from a 1.0e-8 m^3 pre-fill detaches at 1.97e-8 m^3, 9 % above the experiment, "
-        "where with the potential the volume a drop falls at follows the time step; from the paper's small pre-fill the "
-        "liquid climbs the tube as a collar first. The default stays potential until the quick preview and the "
-        "service's tests are remeasured with the surface pressure.")
+        "a drop grown with it from a 1.0e-8 m^3 pre-fill detaches at 1.97e-8 m^3, 9 % above the experiment (6 % "
+        "less at half the time step: not converged); after that drop, and from the paper's small pre-fill, the "
+        "liquid climbs the tube as a collar first and the next drop is slow to come. The default stays potential "
+        "until the surface pressure's drop cycle is measured further and the quick preview and the service's "
+        "tests are remeasured with it.")
 
     has_tension: ClassVar[bool] = True
 

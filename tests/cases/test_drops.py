@@ -1,8 +1,9 @@
 """Drops with interfacial tension and wettability (issue 3; PHYSICS 3, 4 and 6).
 
 The "must show" bars are tests here. Those that the engine does not meet yet are xfails that carry the measured
-figure (docs/wettability.md). Most are strict, so they turn red the day they start to pass and the mark must go;
-the chaotic sessile-angle runs are not, so that a pass by chance does not turn CI red.
+figure (docs/wettability.md), except the 3D drop at Young 90 deg, whose run is too long for the suite (its
+figure and command are in docs/wettability.md). Most are strict, so they turn red the day they start to pass and
+the mark must go; the chaotic sessile-angle runs are not, so that a pass by chance does not turn CI red.
 """
 import math
 
@@ -131,8 +132,9 @@ def test_sessile_drop_2d_angle_within_3_degrees_of_young(angle, run_case, reques
 
 def test_table_2_materials_give_26_degrees(run_case):
     """The shipped Table 2 case (SCR780 on PTFE, R = 10 l0) spreads from the half disc for 12 s and settles at
-    Young's 26.1 deg within 3 deg, from the energies alone. It runs at capillary factor c1 = 1, a quarter of the
-    case's steps (measured 27.4 deg; 27.9 at the case's c1 = 0.25, 27.3-27.9 over c1 = 0.2-1: docs/wettability.md)."""
+    Young's 26.1 deg within 3 deg, from the energies alone. It runs at capillary factor c1 = 1, four times the
+    case's (measured 27.4 deg in 32,687 steps; 27.9 at the case's c1 = 0.25, 27.3-27.9 over c1 = 0.2-1:
+    docs/wettability.md)."""
     process, summary, _ = run_case(CASES / "sessile_drop_2d.yaml", "numerics.time_step.capillary=1")
     assert process.returncode == 0, process.stderr
     metrics = summary["metrics"]
