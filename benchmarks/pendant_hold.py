@@ -60,6 +60,7 @@ def measure(name, model, volume, extra, folder):
         "steps": summary["steps"], "sim_time_s": summary["sim_time_s"], "mean_dt_s": summary["sim_time_s"] /
         max(1, summary["steps"]), "wall_time_s": wall, "satellites": metrics["satellites"],
         "mass_balance_error_rel": metrics["mass_balance_error_rel"],
+        "parts": summary["parts"],      # the build and wall time of each invocation
     }
 
 

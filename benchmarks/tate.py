@@ -73,6 +73,7 @@ def measure(name, k, flow_factor, end_time, extra, folder):
         "volume_over_tate": volume / tate if volume else None,
         "volume_over_harkins_brown": volume / corrected if volume and corrected else None,
         "satellites": metrics["satellites"], "mass_balance_error_rel": metrics["mass_balance_error_rel"],
+        "parts": summary["parts"],      # the build and wall time of each invocation
     }
 
 
