@@ -33,8 +33,8 @@ RUNS = {
     "3d-grown-l0-1.67e-4-half-step": ("catheter_grown_3d.yaml", [      # every time-step factor halved
         "numerics.time_step.cfl=0.1", "numerics.time_step.acceleration=0.125", "numerics.time_step.capillary=0.125",
         "numerics.time_step.viscous_capillary=0.05"]),
-    # three hours or more here (a collar takes the flow after the first drop), so it is measured in parts
-    # (--keep DIR --resume); not measured to the end yet (docs/catheter.md)
+    # about 2.5 hours here (a collar takes the flow after each drop; 250-380 s per simulated second), so it is
+    # measured in parts (--keep DIR --resume); not measured to the end yet (docs/catheter.md)
     "3d-grown-l0-1.67e-4-c2-0.1-three-drops": ("catheter_grown_3d.yaml",
                                                ["stop_after_drops=3", "numerics.end_time=60"]),
     "2d-l0-1.25e-4-c2-0.1": ("catheter_planar_2d.yaml", []),
