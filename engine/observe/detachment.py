@@ -67,20 +67,29 @@ def label_clusters(pos, start, index, member, link):
 
 def tube_contact_angle_deg(sim, liquid):
     """Contact angle of the liquid on the tube's outer wall (deg), from the free-surface particles within 4 l0 of
-    the wall and 4 l0 below the highest of them (the contact line): a line rho(z) through them makes the angle
-    atan(-d rho/d z) with the wall. Azimuths are pooled in 3D and both walls in 2D; NaN without a meniscus."""
+    the wall and 4 l0 below the highest of them (the contact line). The principal axis of those points in the
+    (z, rho) plane (azimuths pooled in 3D, both walls in 2D) is the surface; the angle is the one it makes,
+    through the liquid, with the wall pointing down. NaN without a meniscus: fewer than three such points, or a
+    surface that moves less than one spacing off the wall across the band, which is a film left on the wall (or
+    an angle within atan(1/4) = 14 deg of 0 or 180 that a band 4 l0 high cannot resolve)."""
     p, l0, tube = sim.particles, sim.l0, sim.scene.tube
     rho = np.sqrt((p.position[:, :-1] ** 2).sum(axis=1))
     z = p.position[:, -1]
     near = liquid & sim.surface & (rho > tube.outer) & (rho < tube.outer + 4.0 * l0) & (z > tube.tip)
     if near.sum() < 3:
         return math.nan
-    line = z[near].max()
-    band = near & (z > line - 4.0 * l0)
-    if band.sum() < 3 or np.ptp(z[band]) < l0:
+    band = near & (z > z[near].max() - 4.0 * l0)
+    if band.sum() < 3:
         return math.nan
-    slope = np.polyfit(z[band], rho[band], 1)[0]
-    return math.degrees(math.atan2(-slope, 1.0)) % 180.0
+    points = np.column_stack((z[band], rho[band]))
+    points -= points.mean(axis=0)
+    axis = np.linalg.svd(points, full_matrices=False)[2][0]
+    if axis[1] < 0.0:
+        axis = -axis                                   # pointing away from the wall
+    along = points @ axis
+    if np.ptp(along) * axis[1] < l0:
+        return math.nan
+    return math.degrees(math.acos(min(1.0, max(-1.0, -axis[0]))))
 
 
 def equivalent_diameter(volume, dimension):

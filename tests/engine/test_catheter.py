@@ -1,11 +1,12 @@
 """The catheter's parts (issue 4): the thin-wall pair filter, the inflow's flow rate, cluster labelling, the spec."""
 import math
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
 
 from engine.kernels.neighbours import NeighbourList
-from engine.observe.detachment import equivalent_diameter, label_clusters
+from engine.observe.detachment import equivalent_diameter, label_clusters, tube_contact_angle_deg
 from engine.particles import FLUID, INFLOW, WALL
 from engine.scene import build_scene
 from engine.scene.catheter import tube_radii
@@ -123,6 +124,35 @@ def test_clusters_are_labelled_by_connection():
     assert labels[5] == -1
     assert equivalent_diameter(math.pi / 6, 3) == pytest.approx(1.0)
     assert equivalent_diameter(math.pi / 4, 2) == pytest.approx(1.0)
+
+
+def _meniscus_on_the_tube(angle, film_thickness=None):
+    """Free-surface particles of a meniscus that leaves the outer wall (radius OUTER, tip at z = 0) at ``angle``
+    (deg, through the liquid from the wall pointing down), over eight azimuths, jittered by 0.1 l0; with
+    ``film_thickness`` a film of that thickness covers the wall from the contact line 10 l0 up."""
+    rng = np.random.default_rng(1)
+    theta, contact = math.radians(angle), np.array([10 * L0, OUTER + 0.3 * L0])
+    s = np.arange(0.0, 8 * L0, 0.25 * L0)
+    z, rho = contact[0] - s * math.cos(theta), contact[1] + s * math.sin(theta)
+    if film_thickness is not None:
+        up = np.arange(0.25 * L0, 10 * L0, 0.25 * L0)
+        z, rho = np.concatenate([z, contact[0] + up]), np.concatenate([rho, OUTER + film_thickness + 0 * up])
+    phi = np.repeat(np.arange(8) * math.pi / 4, len(z))
+    z, rho = np.tile(z, 8), np.tile(rho, 8)
+    position = np.column_stack([rho * np.cos(phi), rho * np.sin(phi), z]) + rng.uniform(-0.1, 0.1, (len(z), 3)) * L0
+    sim = SimpleNamespace(particles=SimpleNamespace(position=position), l0=L0, surface=np.ones(len(z), bool),
+                          scene=SimpleNamespace(tube=SimpleNamespace(outer=OUTER, tip=0.0)))
+    return tube_contact_angle_deg(sim, np.ones(len(z), bool))
+
+
+@pytest.mark.parametrize("angle", [28.0, 60.0, 120.0])
+def test_the_tube_contact_angle_is_the_meniscus_slope(angle):
+    assert _meniscus_on_the_tube(angle) == pytest.approx(angle, abs=1.0)
+
+
+def test_a_film_on_the_tube_has_no_contact_angle():
+    assert math.isnan(_meniscus_on_the_tube(5.0))                       # below what a 4 l0 band resolves
+    assert math.isnan(_meniscus_on_the_tube(28.0, film_thickness=1.5 * L0))
 
 
 @pytest.mark.parametrize("case_file", ["catheter_planar_2d.yaml", "catheter_paper_3d.yaml"])
