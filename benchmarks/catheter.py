@@ -3,8 +3,8 @@
 pre-fill to detachment; the others are pre-filled drops, which measure the cost of a drop, not its volume.
 
 Each run is a shipped catheter case with overrides, stopped after its first drops. The volume error is taken
-against the finest run of the same case file and against the experiment (1.80e-8 m^3, 3D only; a planar 2D
-drop has no experimental counterpart, docs/catheter.md). Runs are saved one by one, so an interrupted
+against the finest run of the same case file (first drops) and against the experiment (1.80e-8 m^3, the mean
+of the drops, 3D only; a planar 2D drop has no experimental counterpart, docs/catheter.md). Runs are saved one by one, so an interrupted
 benchmark keeps what it measured.
 
 Writes docs/benchmarks/catheter.json and docs/benchmarks/catheter.png.
@@ -33,8 +33,8 @@ RUNS = {
     "3d-grown-l0-1.67e-4-half-step": ("catheter_grown_3d.yaml", [      # every time-step factor halved
         "numerics.time_step.cfl=0.1", "numerics.time_step.acceleration=0.125", "numerics.time_step.capillary=0.125",
         "numerics.time_step.viscous_capillary=0.05"]),
-    # about 2.5 hours here (a collar takes the flow after each drop; 250-380 s per simulated second), so it is
-    # measured in parts (--keep DIR --resume); not measured to the end yet (docs/catheter.md)
+    # 2.1 hours here (a collar takes the flow after each drop; 230-310 s per simulated second after the first),
+    # measured in parts (--keep DIR --resume; docs/catheter.md)
     "3d-grown-l0-1.67e-4-c2-0.1-three-drops": ("catheter_grown_3d.yaml",
                                                ["stop_after_drops=3", "numerics.end_time=60"]),
     "2d-l0-1.25e-4-c2-0.1": ("catheter_planar_2d.yaml", []),
@@ -67,18 +67,24 @@ def measure(name, case_file, overrides, folder):
     }
 
 
+# the time-step factors, finest first when compared in this order (the capillary limit sets these runs' step)
+STEP_FACTORS = ("capillary", "viscous_capillary", "cfl", "acceleration", "viscous")
+
+
 def add_errors(runs):
-    """Volume error against the finest completed run of the same case file (smallest spacing, then shortest mean
-    step), and against the experiment (3D), for completed runs whose drops grew: a drop that is the whole pre-fill
-    falling off (the quick preview's) measures the cost of a drop, not its volume."""
+    """Volume errors of the completed runs whose drops grew (a drop that is the whole pre-fill falling off, the
+    quick preview's, measures the cost of a drop, not its volume). Against the finest run of the same case file
+    (smallest spacing, then smallest time-step factors as asked for: the mean step a run reaches says how long it
+    ran, since the step shortens after the first drop), the first drops are compared, the one drop every run
+    has; against the experiment (3D), the mean of the run's drops, as the experiment's 1.80e-8 m^3 is."""
     done = [r for r in runs
             if r["status"] == "completed" and r["mean_drop_volume_m3"] and not r.get("drop_is_prefill")]
     for case_file in {r["case"] for r in done}:
         same = [r for r in done if r["case"] == case_file]
-        finest = min(same, key=lambda r: (r["l0"], r["sim_time_s"] / r["steps"]))
+        finest = min(same, key=lambda r: (r["l0"], *(r["time_step"][k] for k in STEP_FACTORS)))
         for r in same:
             r["reference_run"] = finest["name"]
-            r["volume_error_vs_finest"] = r["mean_drop_volume_m3"] / finest["mean_drop_volume_m3"] - 1.0
+            r["volume_error_vs_finest"] = r["drop_events"][0]["volume_m3"] / finest["drop_events"][0]["volume_m3"] - 1
             if r["dim"] == 3:
                 r["volume_error_vs_experiment"] = r["mean_drop_volume_m3"] / EXPERIMENT_VOLUME_M3 - 1.0
 

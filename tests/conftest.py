@@ -7,6 +7,13 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
+
+# pytest-xdist runs the suite in one process per core (pyproject's addopts): each then gets its share of the cores
+# for numba's threads, and so do the CLI runs and servers it starts, which inherit the environment (two processes
+# that each spin a thread per core slow each other down many times over). Set before numba is first imported.
+if "PYTEST_XDIST_WORKER_COUNT" in os.environ:
+    os.environ.setdefault("NUMBA_NUM_THREADS",
+                          str(max(1, (os.cpu_count() or 1) // int(os.environ["PYTEST_XDIST_WORKER_COUNT"]))))
 CASES = ROOT / "cases"
 
 

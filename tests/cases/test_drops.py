@@ -1,9 +1,9 @@
 """Drops with interfacial tension and wettability (issue 3; PHYSICS 3, 4 and 6).
 
-The "must show" bars are tests here. Those that the engine does not meet yet are xfails that carry the measured
-figure (docs/wettability.md), except the 3D drop at Young 90 deg, whose run is too long for the suite (its
-figure and command are in docs/wettability.md). Most are strict, so they turn red the day they start to pass and
-the mark must go; the chaotic sessile-angle runs are not, so that a pass by chance does not turn CI red.
+The "must show" bars are tests here (the 3D drops in test_drops_3d.py). Those that the engine does not meet yet
+are xfails that carry the measured figure (docs/wettability.md). Most are strict, so they turn red the day they
+start to pass and the mark must go; the chaotic sessile-angle runs are not, so that a pass by chance does not turn
+CI red.
 """
 import math
 
@@ -159,31 +159,6 @@ def test_surface_forces_after_the_viscous_solve_do_not_spread_a_drop(run_case):
     step)."""
     projection, predictor = _right_angle_drop(run_case, "projection"), _right_angle_drop(run_case, "predictor")
     assert projection > 80.0 and projection - predictor > 25.0
-
-
-def test_laplace_pressure_3d_within_10_percent(run_case):
-    # the first 20 ms of the shipped spheroid (a period of its mode 2): the pressure is averaged over the last 5 ms
-    process, summary, _ = run_case(CASES / "droplet_3d.yaml", "numerics.end_time=0.02")
-    assert process.returncode == 0, process.stderr
-    m = summary["metrics"]
-    assert abs(m["laplace_pressure_pa"] - m["laplace_pressure_analytic_pa"]) <= 0.10 * m["laplace_pressure_analytic_pa"]
-
-
-def _sessile_3d(run_case, *overrides):
-    process, summary, _ = run_case(CASES / "sessile_drop_3d.yaml", *overrides)
-    assert process.returncode == 0, process.stderr
-    m = summary["metrics"]
-    return m["contact_angle_deg"], m["young_angle_deg"]
-
-
-def test_sessile_drop_3d_angle_within_5_degrees(run_case):
-    """The issue's one 3D angle: Young 60 deg (gamma^s = gamma^sl + gamma^l / 2) on the shipped 3D drop, which
-    spreads to it from the hemisphere (measured 60.7 deg). The case as shipped, at Young 90 deg, misses the bar
-    (78.5 deg: `droplab run cases/sessile_drop_3d.yaml --json`; 85.5 at Young 120; docs/wettability.md); it is
-    not run here, to keep the suite within its time."""
-    angle, young = _sessile_3d(run_case, "solid.surface_energy=0.0154", "plate_width=3.6e-3")
-    assert young == pytest.approx(60.0, abs=0.01)
-    assert abs(angle - young) <= 5.0
 
 
 def test_a_drop_at_rest_stays_at_rest(run_case):
