@@ -132,10 +132,10 @@ def test_sessile_drop_2d_angle_within_3_degrees_of_young(angle, run_case, reques
 
 def test_table_2_materials_give_26_degrees(run_case):
     """The shipped Table 2 case (SCR780 on PTFE, R = 10 l0) spreads from the half disc for 12 s and settles at
-    Young's 26.1 deg within 3 deg, from the energies alone. It runs at capillary factor c1 = 1, four times the
-    case's (measured 27.4 deg in 32,687 steps; 27.9 at the case's c1 = 0.25, 27.3-27.9 over c1 = 0.2-1:
-    docs/wettability.md)."""
-    process, summary, _ = run_case(CASES / "sessile_drop_2d.yaml", "numerics.time_step.capillary=1")
+    Young's 26.1 deg within 3 deg, from the energies alone, at the case's own time step (measured 27.9 deg with
+    two threads and 27.86 with one). Not at a longer step: at capillary factor c1 = 1 the same drop gave 27.4 deg
+    with two threads and failed at 0.64 s with one (a particle leaving the domain; docs/wettability.md)."""
+    process, summary, _ = run_case(CASES / "sessile_drop_2d.yaml")
     assert process.returncode == 0, process.stderr
     metrics = summary["metrics"]
     assert metrics["young_angle_deg"] == pytest.approx(26.08, abs=0.01)
