@@ -39,7 +39,7 @@ def main(path, every):
     for k in range(0, result.frame_count, every):
         frame = result.frame(k)
         pos, kind = frame["position"].astype(float), frame["kind"]
-        liquid = kind == FLUID
+        liquid = (kind == FLUID) & (frame["phase"] == 0)        # the injected liquid, not ambient particles
         nl = NeighbourList(d, pos.min(axis=0) - 5 * l0, pos.max(axis=0) + 5 * l0, np.zeros(d), re, 0.0)
         nl.build(pos)
         n = number_density(pos, nl.period, nl.start, nl.index, re)
