@@ -17,7 +17,7 @@ from pathlib import Path
 
 import h5py
 
-from engine.io import checkpoint
+from engine.io import checkpoint, json_ready
 from engine.runner import run_case
 from engine.simulate import Observer
 
@@ -127,8 +127,9 @@ def _stored(path):
 
 
 def write_runs(out, rows, **extra):
-    """The benchmark's JSON file: the machine, any ``extra`` entries, and the list of ``runs``."""
-    out.write_text(json.dumps({"machine": MACHINE, **extra, "runs": rows}, indent=1))
+    """The benchmark's JSON file: the machine, any ``extra`` entries, and the list of ``runs`` (strict JSON: a
+    figure that could not be measured, NaN, is null)."""
+    out.write_text(json.dumps(json_ready({"machine": MACHINE, **extra, "runs": rows}), indent=1, allow_nan=False))
 
 
 def measure_named_runs(description, names, describe, measure, report, out, plot, save=None):

@@ -68,7 +68,7 @@ class LocalBackend:
     def _spawn(self):
         env = dict(os.environ)
         # the workers share the cores: numba's threads per worker (an explicit NUMBA_NUM_THREADS wins)
-        env.setdefault("NUMBA_NUM_THREADS", str(max(1, (os.cpu_count() or 1) // max(1, self.count))))
+        env.setdefault("NUMBA_NUM_THREADS", str(max(1, len(os.sched_getaffinity(0)) // max(1, self.count))))
         env["DROPLAB_SERVICE_PID"] = str(os.getpid())
         return subprocess.Popen([sys.executable, "-m", "jobs.local", str(self.store.data_dir)], env=env,
                                 stdin=subprocess.DEVNULL)

@@ -12,8 +12,9 @@ ROOT = Path(__file__).resolve().parents[1]
 # for numba's threads, and so do the CLI runs and servers it starts, which inherit the environment (two processes
 # that each spin a thread per core slow each other down many times over). Set before numba is first imported.
 if "PYTEST_XDIST_WORKER_COUNT" in os.environ:
-    os.environ.setdefault("NUMBA_NUM_THREADS",
-                          str(max(1, (os.cpu_count() or 1) // int(os.environ["PYTEST_XDIST_WORKER_COUNT"]))))
+    os.environ.setdefault("NUMBA_NUM_THREADS",       # the cores this process may use, as xdist's -n auto counts
+                          str(max(1, len(os.sched_getaffinity(0)) // int(os.environ["PYTEST_XDIST_WORKER_COUNT"]))))
+
 CASES = ROOT / "cases"
 
 

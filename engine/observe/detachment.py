@@ -66,12 +66,14 @@ def label_clusters(pos, start, index, member, link):
 
 
 def tube_contact_angle_deg(sim, liquid):
-    """Contact angle of the liquid on the tube's outer wall (deg), from the free-surface particles within 4 l0 of
-    the wall and 4 l0 below the highest of them (the contact line). The principal axis of those points in the
-    (z, rho) plane (azimuths pooled in 3D, both walls in 2D) is the surface; the angle is the one it makes,
-    through the liquid, with the wall pointing down. NaN without a meniscus: fewer than three such points, or a
-    surface that moves less than one spacing off the wall across the band, which is a film left on the wall (or
-    an angle within atan(1/4) = 14 deg of 0 or 180 that a band 4 l0 high cannot resolve)."""
+    """Contact angle (deg) of the ``liquid`` on the tube's outer wall, from its free-surface particles within 4 l0
+    of the wall and 4 l0 below the highest of them (the contact line, for angles below 90 deg; above 90 the
+    surface rises away from the wall and the band lies beside the line). The principal axis of those points in
+    the (z, rho) plane (azimuths pooled in 3D, both walls in 2D) is the surface; the angle is the one it makes,
+    through the liquid, with the wall pointing down. NaN where no meniscus is resolved: fewer than three points, a
+    band shorter than two spacings along the surface (a contact line just above the tip), or an angle within
+    atan(1/4) = 14 deg of 0 or 180, where the surface moves less than a spacing off the wall across the band's
+    4 l0 (a film left on the wall)."""
     p, l0, tube = sim.particles, sim.l0, sim.scene.tube
     rho = np.sqrt((p.position[:, :-1] ** 2).sum(axis=1))
     z = p.position[:, -1]
@@ -86,8 +88,7 @@ def tube_contact_angle_deg(sim, liquid):
     axis = np.linalg.svd(points, full_matrices=False)[2][0]
     if axis[1] < 0.0:
         axis = -axis                                   # pointing away from the wall
-    along = points @ axis
-    if np.ptp(along) * axis[1] < l0:
+    if np.ptp(points @ axis) < 2.0 * l0 or abs(axis[1]) < 0.25 * abs(axis[0]):
         return math.nan
     return math.degrees(math.acos(min(1.0, max(-1.0, -axis[0]))))
 
@@ -119,14 +120,23 @@ class DetachmentProbe(Observer):
         p = sim.particles
         return (p.kind == FLUID) & (p.phase == 0)
 
-    def on_step(self, sim, health):
-        nl = sim.neighbours
-        if nl.reference is None or nl.reference.shape != sim.particles.position.shape:
-            return      # particles were just added: the list is rebuilt at the next step
-        p = sim.particles
+    def _clusters(self, sim):
+        """(liquid, cluster labels, labels of the clusters attached to the tube), or None while the neighbour
+        list does not match the particles (they were just added: it is rebuilt at the next step)."""
+        nl, p = sim.neighbours, sim.particles
+        if nl.reference is None or nl.reference.shape != p.position.shape:
+            return None
         liquid = self._liquid(sim)
         labels = label_clusters(p.position, nl.start, nl.index, liquid, LINK * sim.l0)
-        attached = np.unique(labels[liquid & self._touching_the_tube(sim)])
+        return liquid, labels, np.unique(labels[liquid & self._touching_the_tube(sim)])
+
+    def on_step(self, sim, health):
+        clusters = self._clusters(sim)
+        if clusters is None:
+            return
+        p = sim.particles
+        liquid, labels, attached = clusters
+        on_the_tube = liquid & np.isin(labels, attached)
         if len(self.counted):
             self.counted = np.setdiff1d(self.counted, p.ids[np.isin(labels, attached)])
         apart = {}
@@ -140,7 +150,7 @@ class DetachmentProbe(Observer):
             key = int(ids.min())
             steps, first = self.apart.get(key, (0, sim.t))
             if steps + 1 >= CONFIRM:
-                self._report(sim, rows, first)
+                self._report(sim, rows, first, on_the_tube)
             else:
                 apart[key] = (steps + 1, first)
         self.apart = apart
@@ -155,7 +165,7 @@ class DetachmentProbe(Observer):
         rho = np.sqrt((p.position[:, :-1] ** 2).sum(axis=1))
         return (z > tube.tip - reach) & (rho < tube.outer + reach)
 
-    def _report(self, sim, rows, time):
+    def _report(self, sim, rows, time, on_the_tube):
         p, d = sim.particles, sim.dimension
         volume = len(rows) * sim.l0 ** d
         kind = "detachment" if len(rows) >= self.case.drop_min_particles else "satellite"
@@ -165,7 +175,7 @@ class DetachmentProbe(Observer):
         event = {"time_s": float(time), "kind": kind, "volume_m3": float(volume), "particles": int(len(rows)),
                  "position_m": position.tolist(), "velocity_m_s": velocity.tolist(),
                  "equivalent_diameter_m": equivalent_diameter(volume, d),
-                 "tube_contact_angle_deg": tube_contact_angle_deg(sim, self._liquid(sim))}
+                 "tube_contact_angle_deg": tube_contact_angle_deg(sim, on_the_tube)}
         self.events.append(event)
         ids = p.ids[rows]
         self.counted = np.union1d(self.counted, ids)
@@ -217,6 +227,8 @@ class DetachmentProbe(Observer):
                           "interval_s": event["time_s"] - previous})
             previous = event["time_s"]
         present = int(self._liquid(sim).sum())
+        clusters = self._clusters(sim)
+        on_the_tube = self._liquid(sim) if clusters is None else clusters[0] & np.isin(clusters[1], clusters[2])
         particle_volume = sim.l0 ** d
         injected = self.liquid_at_start * particle_volume + flow_rate * sim.t
         held = (present + self.removed_particles) * particle_volume
@@ -231,7 +243,7 @@ class DetachmentProbe(Observer):
             "injected_volume_m3": injected,
             "mass_balance_error_rel": held / injected - 1.0 if injected > 0 else 0.0,
             "young_angle_deg": case.young_angle_deg(),
-            "tube_contact_angle_deg": tube_contact_angle_deg(sim, self._liquid(sim)),
+            "tube_contact_angle_deg": tube_contact_angle_deg(sim, on_the_tube),
             "tate_volume_m3": case.tate_volume(),
             "harkins_brown_volume_m3": harkins_brown_volume(0.5 * case.tube.outer_diameter, case.tension(),
                                                             case.drop_weight_density())[0] if d == 3 else None,

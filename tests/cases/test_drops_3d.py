@@ -1,5 +1,5 @@
 """Drops in 3D (issue 3; PHYSICS 3, 4 and 6): the Laplace pressure of a spheroid and a sessile drop's angle. Apart
-from tests/cases/test_drops.py only so that the suite's two processes (pytest-xdist, one file each at a time)
+from tests/cases/test_drops.py only so that the suite's processes (pytest-xdist, one file each at a time)
 share the long runs."""
 import pytest
 

@@ -1,4 +1,5 @@
-"""The catheter's parts (issue 4): the thin-wall pair filter, the inflow's flow rate, cluster labelling, the spec."""
+"""The catheter's parts (issue 4): the thin-wall pair filter, the inflow's flow rate, cluster labelling, the tube
+contact angle, the spec."""
 import math
 from types import SimpleNamespace
 
@@ -126,17 +127,18 @@ def test_clusters_are_labelled_by_connection():
     assert equivalent_diameter(math.pi / 4, 2) == pytest.approx(1.0)
 
 
-def _meniscus_on_the_tube(angle, film_thickness=None):
-    """Free-surface particles of a meniscus that leaves the outer wall (radius OUTER, tip at z = 0) at ``angle``
-    (deg, through the liquid from the wall pointing down), over eight azimuths, jittered by 0.1 l0; with
-    ``film_thickness`` a film of that thickness covers the wall from the contact line 10 l0 up."""
+def _meniscus_on_the_tube(angle, contact_height=10 * L0, film_height=0.0):
+    """The tube contact angle read from the free-surface particles of a meniscus that leaves the outer wall
+    (radius OUTER, tip at z = 0) at ``angle`` (deg, through the liquid from the wall pointing down) at
+    ``contact_height``, down to the tip, over eight azimuths, jittered by 0.1 l0; a film continues the meniscus
+    up the wall for ``film_height``."""
     rng = np.random.default_rng(1)
-    theta, contact = math.radians(angle), np.array([10 * L0, OUTER + 0.3 * L0])
+    theta, contact = math.radians(angle), np.array([contact_height, OUTER + 0.3 * L0])
     s = np.arange(0.0, 8 * L0, 0.25 * L0)
     z, rho = contact[0] - s * math.cos(theta), contact[1] + s * math.sin(theta)
-    if film_thickness is not None:
-        up = np.arange(0.25 * L0, 10 * L0, 0.25 * L0)
-        z, rho = np.concatenate([z, contact[0] + up]), np.concatenate([rho, OUTER + film_thickness + 0 * up])
+    up = np.arange(0.25 * L0, film_height, 0.25 * L0)
+    z, rho = np.concatenate([z, contact[0] + up]), np.concatenate([rho, np.full_like(up, contact[1])])
+    z, rho = z[z > 0], rho[z > 0]
     phi = np.repeat(np.arange(8) * math.pi / 4, len(z))
     z, rho = np.tile(z, 8), np.tile(rho, 8)
     position = np.column_stack([rho * np.cos(phi), rho * np.sin(phi), z]) + rng.uniform(-0.1, 0.1, (len(z), 3)) * L0
@@ -148,11 +150,13 @@ def _meniscus_on_the_tube(angle, film_thickness=None):
 @pytest.mark.parametrize("angle", [28.0, 60.0, 120.0])
 def test_the_tube_contact_angle_is_the_meniscus_slope(angle):
     assert _meniscus_on_the_tube(angle) == pytest.approx(angle, abs=1.0)
+    assert _meniscus_on_the_tube(angle, contact_height=3 * L0) == pytest.approx(angle, abs=1.5)
 
 
-def test_a_film_on_the_tube_has_no_contact_angle():
-    assert math.isnan(_meniscus_on_the_tube(5.0))                       # below what a 4 l0 band resolves
-    assert math.isnan(_meniscus_on_the_tube(28.0, film_thickness=1.5 * L0))
+def test_no_angle_for_a_film_or_a_meniscus_too_short_to_fit():
+    assert math.isnan(_meniscus_on_the_tube(28.0, film_height=10 * L0))     # the band is the film
+    assert math.isnan(_meniscus_on_the_tube(5.0))                           # as flat as a film
+    assert math.isnan(_meniscus_on_the_tube(28.0, contact_height=L0))       # 1.1 l0 of surface above the tip
 
 
 @pytest.mark.parametrize("case_file", ["catheter_planar_2d.yaml", "catheter_paper_3d.yaml"])
