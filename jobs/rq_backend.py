@@ -75,6 +75,15 @@ def work(url, burst=False):
         def handle_warm_shutdown_request(self):
             _shutdown.set()
 
+        def subscribe(self):
+            """RQ's own listens for commands in reads of up to 60 s, and a stopping worker joins that thread without
+            a timeout: once the unsubscribe's reply has been read, the next read waits out its 60 s, so a worker could
+            take a minute from SIGTERM to exit (a CI run's did, under load). Reads of 1 s here."""
+            self.pubsub = self.connection.pubsub()
+            self.pubsub.subscribe(**{self.pubsub_channel_name: self.handle_payload})
+            self.pubsub_thread = self.pubsub.run_in_thread(sleep_time=1.0, daemon=True,
+                                                           exception_handler=self._pubsub_exception_handler)
+
     connection = _connect(url)
     worker = DroplabWorker([Queue(QUEUE_NAME, connection=connection)], connection=connection)
     worker.work(burst=burst, with_scheduler=False)
