@@ -3,10 +3,11 @@ ideal volume 2 pi r sigma/(drho g) and Harkins & Brown's correction, at three te
 
 Each run is cases/tate_check_3d.yaml with the tension and both tube energies scaled by the same factor k (so
 Young's angle stays 26 deg) and the flow rate by k^2 (so the growth time against the viscous time mu r/sigma
-stays the same). The other runs change one setting at k = 1 (flow rate, viscosity, wetting, spacing, time step;
-the half-flow rerun also halves c2) to find what sets the volume; a quasi-static drop would depend on the
-tension only. Runs are saved one by one, so an
-interrupted benchmark keeps what it measured (docs/catheter.md, "Tate's law").
+stays the same), then the k = 1 drop at shorter time steps. The "old-" rows are the first series: ten times the
+flow rate, with the surface forces in the viscous solve, and one setting changed at a time at k = 1 (flow rate,
+viscosity, wetting, spacing, time step; the half-flow rerun also halves c2) to find what set the volume; a
+quasi-static drop would depend on the tension only. Runs are saved one by one, so an interrupted benchmark keeps
+what it measured (docs/catheter.md, "Tate's law").
 
 Writes docs/benchmarks/tate.json and docs/benchmarks/tate.png.
 Usage: python benchmarks/tate.py [--only NAME ...] [--list] [--keep DIR [--resume]]
@@ -24,24 +25,40 @@ CASE = ROOT / "cases" / "tate_check_3d.yaml"
 OUT = ROOT / "docs" / "benchmarks" / "tate.json"
 
 # name: (energy factor k, flow-rate factor on top of k^2, end time in s, further overrides). The first three
-# make the check; the others change one thing at k = 1 to find what sets the volume.
+# make the check, at the case's quasi-static rate (capillary number 0.15) and the current code.
+OLD = ["numerics.surface_forces=predictor"]     # the default when the "old-" rows were measured
 RUNS = {
-    "k-1": (1.0, 1.0, 3.0, []),
-    "k-0.667": (2.0 / 3.0, 1.0, 4.5, []),
-    "k-0.5": (0.5, 1.0, 6.0, []),
-    "k-1-half-flow": (1.0, 0.5, 6.0, []),
-    "k-1-half-flow-c2-0.05": (1.0, 0.5, 6.0, ["numerics.time_step.viscous_capillary=0.05"]),
-    "k-1-viscosity-0.3": (1.0, 1.0, 3.0, ["liquid.viscosity=0.3"]),
-    "k-1-young-110": (1.0, 1.0, 3.0, ["solid.surface_energy=6.306e-3", "solid_liquid_energy=10e-3"]),
-    "k-1-l0-1.25e-4": (1.0, 1.0, 3.0, ["numerics.l0=1.25e-4"]),
-    # the time step: no viscous relief of the capillary limit (c2 = 0), then c1 halved twice
-    "k-1-c2-0": (1.0, 1.0, 3.0, ["numerics.time_step.viscous_capillary=0"]),
-    "k-1-c2-0-c1-0.125": (1.0, 1.0, 3.0, ["numerics.time_step.viscous_capillary=0", "numerics.time_step.capillary=0.125"]),
-    "k-1-c2-0-c1-0.0625": (1.0, 1.0, 3.0, ["numerics.time_step.viscous_capillary=0",
-                                           "numerics.time_step.capillary=0.0625"]),
+    "k-1": (1.0, 1.0, 12.0, []),
+    "k-0.667": (2.0 / 3.0, 1.0, 18.0, []),
+    "k-0.5": (0.5, 1.0, 24.0, []),
+    # the same drop (k = 1) against the time step: no viscous relief of the capillary limit (c2 = 0), c1 halved twice
+    "k-1-c2-0": (1.0, 1.0, 12.0, ["numerics.time_step.viscous_capillary=0"]),
+    "k-1-c2-0-c1-0.125": (1.0, 1.0, 12.0, ["numerics.time_step.viscous_capillary=0",
+                                           "numerics.time_step.capillary=0.125"]),
+    "k-1-c2-0-c1-0.0625": (1.0, 1.0, 12.0, ["numerics.time_step.viscous_capillary=0",
+                                            "numerics.time_step.capillary=0.0625"]),
+    # The first series, at ten times the rate (capillary number 1.5: the liquid leaves as a thread) with the
+    # surface forces in the viscous solve, and the settings changed one at a time at k = 1 to find what set the
+    # volume (docs/catheter.md, "Tate's law"); the half-flow rerun also halves c2. Measured on earlier builds
+    # (each row's "parts" names it).
+    "old-k-1": (1.0, 10.0, 3.0, OLD),
+    "old-k-0.667": (2.0 / 3.0, 10.0, 4.5, OLD),
+    "old-k-0.5": (0.5, 10.0, 6.0, OLD),
+    "old-k-1-half-flow": (1.0, 5.0, 6.0, OLD),
+    "old-k-1-half-flow-c2-0.05": (1.0, 5.0, 6.0, OLD + ["numerics.time_step.viscous_capillary=0.05"]),
+    "old-k-1-viscosity-0.3": (1.0, 10.0, 3.0, OLD + ["liquid.viscosity=0.3"]),
+    "old-k-1-young-110": (1.0, 10.0, 3.0, OLD + ["solid.surface_energy=6.306e-3", "solid_liquid_energy=10e-3"]),
+    "old-k-1-l0-1.25e-4": (1.0, 10.0, 3.0, OLD + ["numerics.l0=1.25e-4"]),
+    "old-k-1-c2-0": (1.0, 10.0, 3.0, OLD + ["numerics.time_step.viscous_capillary=0"]),
+    "old-k-1-c2-0-c1-0.125": (1.0, 10.0, 3.0, OLD + ["numerics.time_step.viscous_capillary=0",
+                                                     "numerics.time_step.capillary=0.125"]),
+    "old-k-1-c2-0-c1-0.0625": (1.0, 10.0, 3.0, OLD + ["numerics.time_step.viscous_capillary=0",
+                                                      "numerics.time_step.capillary=0.0625"]),
 }
 STEP_SERIES = ("k-1", "k-1-c2-0", "k-1-c2-0-c1-0.125", "k-1-c2-0-c1-0.0625")
+OLD_STEP_SERIES = ("old-k-1", "old-k-1-c2-0", "old-k-1-c2-0-c1-0.125", "old-k-1-c2-0-c1-0.0625")
 CHECK = ("k-1", "k-0.667", "k-0.5")
+OLD_CHECK = ("old-k-1", "old-k-0.667", "old-k-0.5")
 
 
 def overrides_for(k, flow_factor, end_time, extra):
@@ -92,8 +109,12 @@ def plot(runs, path):
     ax.plot(sigma * 1e3, np.array(corrected, dtype=float) * 1e9, "k-", label="Tate with Harkins-Brown")
     check = [x for x in runs if x["name"] in CHECK and x["drop_volume_m3"]]
     ax.scatter([x["tension_n_m"] * 1e3 for x in check], [x["drop_volume_m3"] * 1e9 for x in check], marker="o",
-               s=40, zorder=3, label="simulated: tension and tube energies x k, flow rate x k^2")
-    variants = [x for x in runs if x["name"] not in CHECK + STEP_SERIES]
+               s=40, zorder=3, label="simulated at the case's step (c1 0.25, c2 0.1): energies x k, flow rate x k^2")
+    old = [x for x in runs if x["name"] in OLD_CHECK and x["drop_volume_m3"]]
+    ax.scatter([x["tension_n_m"] * 1e3 for x in old], [x["drop_volume_m3"] * 1e9 for x in old], marker="o",
+               s=40, zorder=3, facecolors="none", edgecolors="grey",
+               label="first series: 10 x the rate, surface forces in the viscous solve")
+    variants = [x for x in runs if x["name"] not in CHECK + OLD_CHECK + STEP_SERIES + OLD_STEP_SERIES]
     for x in variants:
         if x["drop_volume_m3"]:
             ax.scatter(x["tension_n_m"] * 1e3, x["drop_volume_m3"] * 1e9, marker="^", s=30, zorder=3)
@@ -108,21 +129,23 @@ def plot(runs, path):
     ax.set_ylim(bottom=0)
     ax.set_xlim(sigma[0] * 1e3 - 0.5, sigma[-1] * 1e3 + 2.5)     # room for the labels
     ax.legend(fontsize=8)
-    series = [x for x in runs if x["name"] in STEP_SERIES and x["drop_volume_m3"]]
-    if series:
+    for names, label, style in ((STEP_SERIES, "k = 1", "o-"),
+                                (OLD_STEP_SERIES, "first series, k = 1 (10 x the rate, old placement)", "s:")):
+        series = [x for x in runs if x["name"] in names and x["drop_volume_m3"]]
+        if not series:
+            continue
         dts = [x["sim_time_s"] / x["steps"] for x in series]
-        steps.plot(np.array(dts) * 1e6, [x["drop_volume_m3"] * 1e9 for x in series], "o-",
-                   label="simulated, k = 1")
+        steps.plot(np.array(dts) * 1e6, [x["drop_volume_m3"] * 1e9 for x in series], style, label=label)
         for x, dt in zip(series, dts):
-            steps.annotate(x["name"], (dt * 1e6, x["drop_volume_m3"] * 1e9), fontsize=7, xytext=(4, -8),
+            steps.annotate(x["name"], (dt * 1e6, x["drop_volume_m3"] * 1e9), fontsize=6, xytext=(4, -8),
                            textcoords="offset points")
-        ideal = series[0]["tate_volume_m3"] * 1e9
-        steps.axhline(ideal, color="k", ls="--", label="Tate, ideal")
-        if series[0]["harkins_brown_volume_m3"]:
-            steps.axhline(series[0]["harkins_brown_volume_m3"] * 1e9, color="k", label="Tate with Harkins-Brown")
-        steps.set_xlim(left=0)
-        steps.set_ylim(bottom=0)
-        steps.legend(fontsize=8)
+    steps.axhline(base.tate_volume() * 1e9, color="k", ls="--", label="Tate, ideal")
+    corrected_here = harkins_brown_volume(r, base.tension(), weight)[0]
+    if corrected_here:
+        steps.axhline(corrected_here * 1e9, color="k", label="Tate with Harkins-Brown")
+    steps.set_xlim(left=0)
+    steps.set_ylim(bottom=0)
+    steps.legend(fontsize=8)
     steps.set_xlabel("mean time step (us)")
     steps.set_ylabel("detached volume (mm^3 = 1e-9 m^3)")
     steps.set_title(f"The same drop against the time step (sigma = {base.tension() * 1e3:g} mN/m)")

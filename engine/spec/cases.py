@@ -434,11 +434,11 @@ class CatheterInjectionCase(CaseBase):
         "potential of PHYSICS 3 with the tube joining it through the wettability model, or surface_pressure, the "
         "Young-Laplace jump sigma kappa held by the free surface, with the tube acting through the unbalanced Young "
         "force on the contact line (reduced_gravity only, as it needs a free surface). Measured (docs/catheter.md): "
-        "a drop grown with it from a 1.0e-8 m^3 pre-fill detaches at 1.97e-8 m^3, 9 % above the experiment (6 % "
-        "less at half the time step: not converged); after that drop, and from the paper's small pre-fill, the "
-        "liquid climbs the tube as a collar first and the next drop is slow to come. The default stays potential "
-        "until the surface pressure's drop cycle is measured further and the quick preview and the service's "
-        "tests are remeasured with it.")
+        "with the surface pressure the paper's drops grow to 1.97-2.16e-8 m^3 (the experiment: 1.80e-8) and a "
+        "pre-filled drop falls from 0.91 times Tate's ideal volume (the potential's from 0.52-0.78 times); but the "
+        "liquid climbs the tube as a collar between drops, water dripping in air (2D) fails with it at 15 ms, and "
+        "the slow Tate drop in air climbs the whole modelled tube and fails at 9.3 s. So the default stays "
+        "potential, and the paper's case files choose surface_pressure.")
 
     has_tension: ClassVar[bool] = True
 
