@@ -22,10 +22,16 @@ from named_runs import measure_named_runs, write_runs  # noqa: E402
 EXPERIMENT_VOLUME_M3, EXPERIMENT_INTERVAL_S = 1.80e-8, 10.48
 OUT = ROOT / "docs" / "benchmarks" / "catheter.json"
 
+FALLING_PREFILL = ["tension_model=potential", "prefill_volume=3.5e-8", "numerics.end_time=0.3",
+                   "numerics.output_interval=0.01"]
 # name: (case file, overrides)
 RUNS = {
     "3d-preview-l0-1.67e-4-c2-0.1": ("catheter_preview_3d.yaml", []),
     "3d-preview-l0-1.67e-4-c2-0.05": ("catheter_preview_3d.yaml", ["numerics.time_step.viscous_capillary=0.05"]),
+    # the quick preview as it was until its drop grew: a pre-fill above the critical volume falling off at once
+    "3d-falling-prefill-l0-1.67e-4-c2-0.1": ("catheter_preview_3d.yaml", FALLING_PREFILL),
+    "3d-falling-prefill-l0-1.67e-4-c2-0.05": ("catheter_preview_3d.yaml", FALLING_PREFILL + [
+        "numerics.time_step.viscous_capillary=0.05"]),
     "3d-l0-1.67e-4-c2-0.1": ("catheter_coarse_3d.yaml", []),
     "3d-l0-1.67e-4-c2-0.05": ("catheter_coarse_3d.yaml", ["numerics.time_step.viscous_capillary=0.05"]),
     "3d-l0-1.25e-4-c2-0.1": ("catheter_coarse_3d.yaml", ["numerics.l0=1.25e-4"]),
@@ -93,6 +99,7 @@ def plot(runs, path):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    import matplotlib.ticker
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
     for ax, key, title in ((axes[0], "volume_error_vs_finest", "against the finest run of the same case"),
                            (axes[1], "volume_error_vs_experiment", "against the experiment (3D)")):
@@ -105,6 +112,7 @@ def plot(runs, path):
                     f"docs/benchmarks/catheter.json)", ha="center", va="center", transform=ax.transAxes)
         elif max(r["wall_time_per_drop_s"] for r in shown) > 10 * min(r["wall_time_per_drop_s"] for r in shown):
             ax.set_xscale("log")
+            ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())     # decades only: no crowded labels
         ax.set_xlabel("wall time per drop (s, 2 cores)")
         ax.set_ylabel("|drop volume error| (%)")
         ax.set_title(title)

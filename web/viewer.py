@@ -27,10 +27,12 @@ PRESETS = {   # resolution presets of the submit form: the shipped catheter case
     "standard": "catheter_coarse_3d",
     "fine": "catheter_paper_3d",
 }
-# measured on the 2-core development machine: catheter_preview_3d, 8,596 particles at the end (the spec's estimate:
-# 8,515) x 919 steps in 103 s, 7.6e4 particle-steps/s, and a mean step of 0.1657 s / 919 (docs/catheter.md, Cost)
-PARTICLE_STEPS_PER_S = 7.6e4
-PREVIEW_DT_S, PREVIEW_L0_M = 0.1657 / 919, 1.6667e-4     # its mean step; the capillary limit scales as l0^1.5
+# measured on the 2-core development machine at l0 = 1/6 mm (docs/catheter.md, Cost), per tension model: the mean
+# step (s) and the particle-steps per second. surface_pressure: catheter_preview_3d, 4,748 particles at the end (the
+# spec's estimate: 5,169) x 3,146 steps in 166 s over 1.5557 s; potential: the falling pre-fill of the benchmark's
+# 3d-falling-prefill-l0-1.67e-4-c2-0.05 row, 8,548 particles x 201 steps in 27 s over 0.0293 s
+MEASURED_STEP = {"surface_pressure": (1.5557 / 3146, 9.0e4), "potential": (0.0293 / 201, 6.4e4)}
+MEASURED_L0_M = 1.6667e-4       # the capillary limit on the step scales as l0^1.5
 
 
 class Runs:
@@ -442,15 +444,16 @@ def _bar_figure(rows):
 
 
 def _estimate_text(preset):
-    """An estimated run time: particles x steps / the measured rate, the steps from the preview's mean step
-    scaled by the capillary limit's l0^1.5 (see PARTICLE_STEPS_PER_S)."""
+    """An estimated run time: particles x steps / the measured rate, the steps from the mean step measured with the
+    case's tension model, scaled by the capillary limit's l0^1.5 (see MEASURED_STEP)."""
     from engine.spec import load_case
     from engine.spec.loading import shipped_cases
     case = load_case(shipped_cases()[PRESETS[preset]])
     numerics = case.numerics
     particles = case.estimate_particles()
-    dt = PREVIEW_DT_S * (numerics.l0 / PREVIEW_L0_M) ** 1.5
-    seconds = particles * numerics.end_time / dt / PARTICLE_STEPS_PER_S
+    step, rate = MEASURED_STEP[case.tension_method()]
+    dt = step * (numerics.l0 / MEASURED_L0_M) ** 1.5
+    seconds = particles * numerics.end_time / dt / rate
     return (f"`{PRESETS[preset]}`: {numerics.dimension}D, l0 = {numerics.l0 * 1e3:.3g} mm, "
             f"{numerics.end_time:g} s simulated, about {particles:,} particles: estimated run time "
             f"**{_duration(seconds)}** on 2 cores, less if it stops early after its drops")

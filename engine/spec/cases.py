@@ -438,7 +438,7 @@ class CatheterInjectionCase(CaseBase):
         "pre-filled drop falls from 0.91 times Tate's ideal volume (the potential's from 0.52-0.78 times); but the "
         "liquid climbs the tube as a collar between drops, water dripping in air (2D) fails with it at 15 ms, and "
         "the slow Tate drop in air climbs the whole modelled tube and fails at 9.3 s. So the default stays "
-        "potential, and the paper's case files choose surface_pressure.")
+        "potential, and the paper's case files and the quick preview choose surface_pressure.")
 
     has_tension: ClassVar[bool] = True
 

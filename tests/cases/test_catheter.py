@@ -55,8 +55,8 @@ def test_a_drop_clear_of_the_tube_is_reported_once_in_the_file_and_the_metrics(t
 
 @pytest.fixture(scope="module")
 def preview(tmp_path_factory):
-    """One run of the shipped quick preview (3D, about 900 steps to its drop, the slowest run of the suite), shared
-    by the tests below."""
+    """One run of the shipped quick preview (3D, about 3,100 steps to its drop, the slowest run of the suite),
+    shared by the tests below."""
     from tests.conftest import droplab, summary_of
     out = tmp_path_factory.mktemp("catheter") / "preview.h5"
     process = droplab("run", CASES / "catheter_preview_3d.yaml", "-o", out, "--json")

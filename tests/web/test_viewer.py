@@ -120,10 +120,16 @@ def test_the_drop_plot_shows_a_single_tiny_volume():
     assert figure.layout.xaxis.range[1] > 0.165 and figure.layout.yaxis2.range[1] > 0.165
 
 
+# the quick preset's scene with a pre-fill above its critical volume, which falls off after about 200 steps (the
+# preview itself grows its drop for 1.9 s, several minutes here): the viewer's event list is under test, not the drop
+FALLING_PREFILL = {"tension_model": "potential", "prefill_volume": 3.5e-8, "numerics.end_time": 0.3,
+                   "numerics.output_interval": 0.01}
+
+
 def test_a_drop_event_of_the_quick_preview_appears_in_the_list(browser, service):
-    """The quick preset's case (catheter_preview_3d, about two minutes to its drop), followed live."""
+    """The quick preset's scene (catheter_preview_3d) with a drop that falls at once, followed live."""
     from web.viewer import PRESETS
-    status, job = service.call("POST", "/jobs", {"case": PRESETS["quick"]})
+    status, job = service.call("POST", "/jobs", {"case": PRESETS["quick"], "overrides": FALLING_PREFILL})
     assert status == 201
     page = open_viewer(browser, service)
     try:
