@@ -1,6 +1,7 @@
 """Catheter benchmark: run time per drop against drop-volume error, over resolution and time-step factor
-(issue 4; the ambient-model comparison is still to add). The grown rows are drops grown by injection from a
-pre-fill to detachment; the others are pre-filled drops, which measure the cost of a drop, not its volume.
+(issue 4; the ambient-model comparison is still to add). The grown and preview rows are drops grown by injection
+from a pre-fill to detachment; the falling-prefill rows are pre-filled drops that fall at once, which measure the
+cost of a drop, not its volume.
 
 Each run is a shipped catheter case with overrides, stopped after its first drops. The volume error is taken
 against the finest run of the same case file (first drops) and against the experiment (1.80e-8 m^3, the mean
@@ -79,7 +80,7 @@ STEP_FACTORS = ("capillary", "viscous_capillary", "cfl", "acceleration", "viscou
 
 def add_errors(runs):
     """Volume errors of the completed runs whose drops grew (a drop that is the whole pre-fill falling off, the
-    quick preview's, measures the cost of a drop, not its volume). Against the finest run of the same case file
+    falling-prefill rows', measures the cost of a drop, not its volume). Against the finest run of the same case file
     (smallest spacing, then smallest time-step factors as asked for: the mean step a run reaches says how long it
     ran, since the step shortens after the first drop), the first drops are compared, the one drop every run
     has; against the experiment (3D), the mean of the run's drops, as the experiment's 1.80e-8 m^3 is."""

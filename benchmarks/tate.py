@@ -39,8 +39,8 @@ RUNS = {
                                             "numerics.time_step.capillary=0.0625"]),
     # The first series, at ten times the rate (capillary number 1.5: the liquid leaves as a thread) with the
     # surface forces in the viscous solve, and the settings changed one at a time at k = 1 to find what set the
-    # volume (docs/catheter.md, "Tate's law"); the half-flow rerun also halves c2. Measured on earlier builds
-    # (each row's "parts" names it).
+    # volume (docs/catheter.md, "Tate's law"); the half-flow rerun also halves c2. Measured on earlier builds,
+    # before the rows recorded theirs.
     "old-k-1": (1.0, 10.0, 3.0, OLD),
     "old-k-0.667": (2.0 / 3.0, 10.0, 4.5, OLD),
     "old-k-0.5": (0.5, 10.0, 6.0, OLD),

@@ -81,8 +81,8 @@ def work(url, burst=False):
             take a minute from SIGTERM to exit (a CI run's did, under load). Reads of 1 s here."""
             self.pubsub = self.connection.pubsub()
             self.pubsub.subscribe(**{self.pubsub_channel_name: self.handle_payload})
-            self.pubsub_thread = self.pubsub.run_in_thread(sleep_time=1.0, daemon=True,
-                                                           exception_handler=self._pubsub_exception_handler)
+            handler = getattr(self, "_pubsub_exception_handler", None)     # RQ's own, where this RQ has one
+            self.pubsub_thread = self.pubsub.run_in_thread(sleep_time=1.0, daemon=True, exception_handler=handler)
 
     connection = _connect(url)
     worker = DroplabWorker([Queue(QUEUE_NAME, connection=connection)], connection=connection)

@@ -7,7 +7,7 @@ SET is one of
 - table2: cases/sessile_drop_2d.yaml as it was when measured (SCR780, l0 = 1e-4 m, 1 s) at c1 = 0.25 and 0.0625
   (about 2 and 8 minutes a run);
 - sweep: the adhesion sweep of benchmarks/contact_angle.py (Young 30-150 deg, 0.4 s) at c1 = 0.25;
-- tate_low_rate: cases/tate_check_3d.yaml at a tenth of its flow rate, c2 = 0, c1 = 0.25, 0.125, 0.0625
+- tate_low_rate: cases/tate_check_3d.yaml at 4.4e-10 m^3/s (a tenth of its flow rate then, its own now), c2 = 0, c1 = 0.25, 0.125, 0.0625
   (projection only; 5-13 minutes a run).
 Prints one line per run: placement, c1, status, circle-fit angle and 2 atan(h/b), or the detached volumes.
 """

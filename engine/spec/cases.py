@@ -435,7 +435,7 @@ class CatheterInjectionCase(CaseBase):
         "Young-Laplace jump sigma kappa held by the free surface, with the tube acting through the unbalanced Young "
         "force on the contact line (reduced_gravity only, as it needs a free surface). Measured (docs/catheter.md): "
         "with the surface pressure the paper's drops grow to 1.97-2.16e-8 m^3 (the experiment: 1.80e-8) and a "
-        "pre-filled drop falls from 0.91 times Tate's ideal volume (the potential's from 0.52-0.78 times); but the "
+        "pre-filled drop falls from 0.91 times Tate's ideal volume (with the potential one hangs at 0.52 times and falls from 0.78); but the "
         "liquid climbs the tube as a collar between drops, water dripping in air (2D) fails with it at 15 ms, and "
         "the slow Tate drop in air climbs the whole modelled tube and fails at 9.3 s. So the default stays "
         "potential, and the paper's case files and the quick preview choose surface_pressure.")

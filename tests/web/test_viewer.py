@@ -121,7 +121,7 @@ def test_the_drop_plot_shows_a_single_tiny_volume():
 
 
 # the quick preset's scene with a pre-fill above its critical volume, which falls off after about 200 steps (the
-# preview itself grows its drop for 1.9 s, several minutes here): the viewer's event list is under test, not the drop
+# preview itself grows its drop for 1.55 s, about three minutes here): the viewer's event list is under test, not the drop
 FALLING_PREFILL = {"tension_model": "potential", "prefill_volume": 3.5e-8, "numerics.end_time": 0.3,
                    "numerics.output_interval": 0.01}
 
