@@ -30,8 +30,8 @@ PRESETS = {   # resolution presets of the submit form: the shipped catheter case
 # measured on the 2-core development machine at l0 = 1/6 mm (docs/catheter.md, Cost), per tension model: the mean
 # step (s) and the particle-steps per second. surface_pressure: catheter_preview_3d, 4,748 particles at the end (the
 # spec's estimate: 5,169) x 3,146 steps in 166 s over 1.5557 s; potential: the falling pre-fill of the benchmark's
-# 3d-falling-prefill-l0-1.67e-4-c2-0.05 row, 8,548 particles x 201 steps in 27 s over 0.0293 s
-MEASURED_STEP = {"surface_pressure": (1.5557 / 3146, 9.0e4), "potential": (0.0293 / 201, 6.4e4)}
+# 3d-falling-prefill-l0-1.67e-4-c2-0.05 row, 8,548 particles x 201 steps in 27.1 s over 0.03 s
+MEASURED_STEP = {"surface_pressure": (1.5557 / 3146, 9.0e4), "potential": (0.03 / 201, 6.3e4)}
 MEASURED_L0_M = 1.6667e-4       # the capillary limit on the step scales as l0^1.5
 
 
