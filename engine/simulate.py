@@ -23,7 +23,7 @@ import numpy as np
 
 from engine.kernels.neighbours import NeighbourList
 from engine.kernels.operators import divergence, gradient
-from engine.kernels.sparse import solve_cg
+from engine.kernels.sparse import solve_cg, solve_cg_columns
 from engine.kernels.weight import lattice_reference
 from engine.particles import DUMMY, FLUID, INFLOW, WALL, Particles
 from engine.terms.collision import collide
@@ -119,8 +119,9 @@ class Simulation:
         pair_filter = None if tube is None else \
             (lambda pos, start, index: tube.filter_pairs(pos, start, index, self.particles.kind))
         reach = numerics.largest_radius(case.has_tension and case.tension_method())
+        short_radii = (self.re_n, self.re_grad, self.re_lap, self.re_visc, numerics.collision.distance * self.l0)
         self.neighbours = NeighbourList(d, scene.lower, scene.upper, scene.period, reach,
-                                        numerics.neighbour_skin * self.l0, pair_filter)
+                                        numerics.neighbour_skin * self.l0, pair_filter, short_radii)
         self._rebuilt = False
         self.next_id = int(self.particles.ids.max()) + 1 if self.particles.count else 0
         self.observers = ()
@@ -274,12 +275,12 @@ class Simulation:
         self.timers.lap("neighbours")
         collision = numerics.collision
         if collision.method == "impulse":
-            collide(p.position, p.velocity, nl.period, nl.start, nl.index, p.kind, FLUID, self.density,
-                    collision.distance * self.l0, collision.restitution, dt)
-        self.n = number_density(p.position, nl.period, nl.start, nl.index, self.re_n)
+            collide(p.position, p.velocity, nl.period, *nl.within(collision.distance * self.l0), p.kind, FLUID,
+                    self.density, collision.distance * self.l0, collision.restitution, dt)
+        self.n = number_density(p.position, nl.period, *nl.within(self.re_n), self.re_n)
         fs = numerics.free_surface
         candidates = self.in_equation & ~self.thin_wall if self.thin_walls else self.in_equation
-        self.surface = detect_free_surface(p.position, nl.period, nl.start, nl.index, self.n, candidates,
+        self.surface = detect_free_surface(p.position, nl.period, *nl.within(self.re_n), self.n, candidates,
                                            self.n0, fs.beta, self.re_n,
                                            fs.test == "number_density_and_distribution",
                                            fs.distribution_threshold * self.l0)
@@ -292,7 +293,7 @@ class Simulation:
         self.timers.lap("pressure")
 
         pushing = self.in_equation & ~(self.surface & (p.kind == WALL)) if self.walls_one_sided else self.in_equation
-        accel = gradient(p.position, nl.period, nl.start, nl.index, p.pressure, fluid, pushing,
+        accel = gradient(p.position, nl.period, *nl.within(self.re_grad), p.pressure, fluid, pushing,
                          self.re_grad, self.n0_grad, numerics.gradient == "corrected",
                          self.surface & self.surface_pressure, self.thin_wall)
         correction = -dt * accel[fluid] / self.density[fluid, None]
@@ -351,24 +352,23 @@ class Simulation:
             self.timers.lap("viscosity")
             return 0
         if visc.method == "explicit":
-            accel = explicit_viscous_acceleration(p.position, p.velocity, nl.period, nl.start, nl.index, p.kind, FLUID,
-                                                  self.density, self.viscosity, p.wall_normal, p.wall_depth, gap,
-                                                  self.re_visc, self.viscous_coefficient)
+            accel = explicit_viscous_acceleration(p.position, p.velocity, nl.period, *nl.within(self.re_visc),
+                                                  p.kind, FLUID, self.density, self.viscosity, p.wall_normal,
+                                                  p.wall_depth, gap, self.re_visc, self.viscous_coefficient)
             p.velocity[fluid] += dt * (accel[fluid] + forcing[fluid])
             self.timers.lap("viscosity")
             return 0
         rows, indptr, indices, values, diag, rhs = assemble_viscous_system(
-            p.position, p.velocity, nl.period, nl.start, nl.index, p.kind, FLUID, self.density, self.viscosity,
+            p.position, p.velocity, nl.period, *nl.within(self.re_visc), p.kind, FLUID, self.density, self.viscosity,
             p.wall_normal, p.wall_depth, gap, self.re_visc, self.viscous_coefficient, np.ascontiguousarray(forcing),
             dt)
-        total = 0
+        x = np.ascontiguousarray(p.velocity[rows, :self.dimension].T)
+        iterations, residuals = solve_cg_columns(indptr, indices, values, diag, np.ascontiguousarray(rhs), x,
+                                                 visc.tolerance, visc.max_iterations)
         for axis in range(self.dimension):
-            x = p.velocity[rows, axis].copy()
-            iterations, residual = solve_cg(indptr, indices, values, diag, rhs[axis], x, visc.tolerance,
-                                            visc.max_iterations)
-            self._require_convergence("implicit viscosity", "viscosity", visc, iterations, residual)
-            p.velocity[rows, axis] = x
-            total += iterations
+            self._require_convergence("implicit viscosity", "viscosity", visc, iterations[axis], residuals[axis])
+        p.velocity[rows, :self.dimension] = x.T
+        total = int(iterations.sum())
         if after_solve:
             p.velocity[fluid] += dt * surface[fluid]
         self.timers.lap("viscosity")
@@ -379,16 +379,15 @@ class Simulation:
         p, nl, solver = self.particles, self.neighbours, self.numerics.pressure
         unknown, count = number_unknowns(self.in_equation, self.surface)
         if solver.source == "mixed":
-            div = divergence(p.position, nl.period, nl.start, nl.index, p.velocity, unknown >= 0, self.in_equation,
+            div = divergence(p.position, nl.period, *nl.within(self.re_n), p.velocity, unknown >= 0, self.in_equation,
                              self.re_n, self.n0)
             weight, gamma = 1.0, solver.relaxation
         else:
             div, weight, gamma = self._no_divergence, 0.0, solver.density_relaxation
         rows, indptr, indices, values, diag, rhs = assemble_pressure_system(
-            p.position, nl.period, nl.start, nl.index, unknown, count, self.in_equation, self.density, self.re_lap,
-            self.laplacian_coefficient, solver.compressibility / dt ** 2, div, weight,
-            self._source_density(), self.n0,
-            gamma, dt, self.held)
+            p.position, nl.period, *nl.within(self.re_lap), unknown, count, self.in_equation, self.density,
+            self.re_lap, self.laplacian_coefficient, solver.compressibility / dt ** 2, div, weight,
+            self._source_density(), self.n0, gamma, dt, self.held)
         return rows, indptr, indices, values, diag, rhs, gather_guess(rows, p.pressure)
 
     def _source_density(self):

@@ -137,10 +137,41 @@ def max_displacement(pos, reference, period):
     return np.sqrt(worst.max()) if n > 0 else 0.0
 
 
-class NeighbourList:
-    """Verlet neighbour list over all particles; call :meth:`refresh` before each use."""
+@njit(cache=True, parallel=True)
+def _pairs_within(pos, period, start, index, cutoff):
+    """The pairs of (start, index) closer than ``cutoff``, each particle's in the same order."""
+    n = start.shape[0] - 1
+    cutoff2 = cutoff * cutoff
+    counts = np.zeros(n, dtype=np.int64)
+    for i in prange(n):
+        c = 0
+        for m in range(start[i], start[i + 1]):
+            if distance_squared(pos, i, index[m], period) < cutoff2:
+                c += 1
+        counts[i] = c
+    sub_start = np.zeros(n + 1, dtype=np.int64)
+    for i in range(n):
+        sub_start[i + 1] = sub_start[i] + counts[i]
+    sub_index = np.empty(sub_start[-1], dtype=np.int32)
+    for i in prange(n):
+        k = sub_start[i]
+        for m in range(start[i], start[i + 1]):
+            j = index[m]
+            if distance_squared(pos, i, j, period) < cutoff2:
+                sub_index[k] = j
+                k += 1
+    return sub_start, sub_index
 
-    def __init__(self, dimension, lower, upper, period, cutoff_radius, skin, pair_filter=None):
+
+class NeighbourList:
+    """Verlet neighbour list over all particles; call :meth:`refresh` before each use.
+
+    Kernels of a smaller radius than the cutoff ask :meth:`within` for their pairs: for each radius named in
+    ``radii`` the list keeps the pairs within that radius plus the skin, in the full list's order, so a short
+    kernel walks only the pairs it can use and adds them up in the same order (the same sums, bit for bit).
+    """
+
+    def __init__(self, dimension, lower, upper, period, cutoff_radius, skin, pair_filter=None, radii=()):
         self.dimension = dimension
         self.period = np.asarray(period, dtype=np.float64)
         self.periodic = self.period > 0
@@ -162,6 +193,8 @@ class NeighbourList:
         self.reference = None
         self.builds = 0
         self.pair_filter = pair_filter    # callable(pos, start, index) -> (start, index): pairs a thin wall hides
+        self.radii = sorted(r for r in set(radii) if r < cutoff_radius)
+        self._within = {}                 # radius -> (start, index) of the pairs within radius + skin
 
     def invalidate(self):
         """Force a rebuild at the next refresh (particles were added or removed)."""
@@ -200,5 +233,15 @@ class NeighbourList:
         self.index = _compact(buffer, self.capacity, counts, self.start)
         if self.pair_filter is not None:
             self.start, self.index = self.pair_filter(pos, self.start, self.index)
+        pairs = (self.start, self.index)
+        for radius in reversed(self.radii):      # each from the next larger one
+            pairs = self._within[radius] = _pairs_within(pos, self.period, *pairs, radius + self.skin)
         self.reference = pos.copy()
         self.builds += 1
+
+    def within(self, radius):
+        """(start, index) of the smallest kept list that holds every pair closer than ``radius`` (m)."""
+        for kept in self.radii:
+            if radius <= kept:
+                return self._within[kept]
+        return self.start, self.index

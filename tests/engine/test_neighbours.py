@@ -37,3 +37,21 @@ def test_list_is_rebuilt_only_when_particles_moved_half_the_skin():
     pos[0, 0] += 0.002
     assert nl.refresh(pos)
     assert nl.builds == 2
+
+
+@pytest.mark.parametrize("periodic", [False, True])
+def test_short_lists_keep_the_full_lists_pairs_within_their_radius_in_order(periodic):
+    rng = np.random.default_rng(5)
+    pos = rng.uniform(0, 1, (500, 3))
+    period = np.array([1.0 if periodic else 0.0, 0.0, 0.0])
+    nl = NeighbourList(3, np.zeros(3), np.ones(3), period, 0.2, 0.05, radii=(0.08, 0.12, 0.12, 0.3))
+    nl.build(pos)
+    assert nl.radii == [0.08, 0.12]                       # duplicates merged, radii past the cutoff dropped
+    near = brute_force(pos, 0.08 + 0.05, period)
+    start, index = nl.within(0.07)
+    assert (start, index) == nl.within(0.08)
+    for i in range(len(pos)):
+        full = list(nl.index[nl.start[i]:nl.start[i + 1]])
+        assert list(index[start[i]:start[i + 1]]) == [j for j in full if j in near[i]]
+    assert nl.within(0.1)[1].size > index.size
+    assert nl.within(0.15)[1] is nl.index
