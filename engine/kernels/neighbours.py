@@ -138,15 +138,30 @@ def max_displacement(pos, reference, period):
 
 
 @njit(cache=True, parallel=True)
-def _pairs_within(pos, period, start, index, cutoff):
-    """The pairs of (start, index) closer than ``cutoff``, each particle's in the same order."""
+def _pair_classes(pos, period, start, index, cutoffs):
+    """For each pair of (start, index): the first of the ascending ``cutoffs`` it lies within (len(cutoffs) if
+    none), from one distance per pair."""
+    classes = np.empty(index.shape[0], dtype=np.int8)
+    last = cutoffs.shape[0]
+    for i in prange(start.shape[0] - 1):
+        for m in range(start[i], start[i + 1]):
+            r2 = distance_squared(pos, i, index[m], period)
+            k = 0
+            while k < last and r2 >= cutoffs[k] * cutoffs[k]:
+                k += 1
+            classes[m] = k
+    return classes
+
+
+@njit(cache=True, parallel=True)
+def _pairs_of_class(start, index, classes, most):
+    """The pairs whose class is at most ``most``, each particle's in the same order."""
     n = start.shape[0] - 1
-    cutoff2 = cutoff * cutoff
     counts = np.zeros(n, dtype=np.int64)
     for i in prange(n):
         c = 0
         for m in range(start[i], start[i + 1]):
-            if distance_squared(pos, i, index[m], period) < cutoff2:
+            if classes[m] <= most:
                 c += 1
         counts[i] = c
     sub_start = np.zeros(n + 1, dtype=np.int64)
@@ -156,9 +171,8 @@ def _pairs_within(pos, period, start, index, cutoff):
     for i in prange(n):
         k = sub_start[i]
         for m in range(start[i], start[i + 1]):
-            j = index[m]
-            if distance_squared(pos, i, j, period) < cutoff2:
-                sub_index[k] = j
+            if classes[m] <= most:
+                sub_index[k] = index[m]
                 k += 1
     return sub_start, sub_index
 
@@ -233,9 +247,11 @@ class NeighbourList:
         self.index = _compact(buffer, self.capacity, counts, self.start)
         if self.pair_filter is not None:
             self.start, self.index = self.pair_filter(pos, self.start, self.index)
-        pairs = (self.start, self.index)
-        for radius in reversed(self.radii):      # each from the next larger one
-            pairs = self._within[radius] = _pairs_within(pos, self.period, *pairs, radius + self.skin)
+        if self.radii:
+            cutoffs = np.array(self.radii) + self.skin
+            classes = _pair_classes(pos, self.period, self.start, self.index, cutoffs)
+            for k, radius in enumerate(self.radii):
+                self._within[radius] = _pairs_of_class(self.start, self.index, classes, k)
         self.reference = pos.copy()
         self.builds += 1
 
