@@ -59,8 +59,10 @@ class StepHealth:
 
 
 class Timers:
-    """Wall time per part of the step, in seconds, summed over the run."""
-    PARTS = ("neighbours", "tension", "viscosity", "pressure", "other")
+    """Wall time per part of the step, in seconds, summed over the run. "wettability" is the contact-line force
+    of the surface-pressure model; the pair potential's and the paper's solid-liquid pairs share the tension's
+    pair loop and count as "tension"."""
+    PARTS = ("neighbours", "tension", "wettability", "viscosity", "pressure", "other")
 
     def __init__(self):
         self.total = dict.fromkeys(self.PARTS, 0.0)

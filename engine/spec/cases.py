@@ -416,10 +416,11 @@ class CatheterInjectionCase(CaseBase):
                                      "sphere (disc) hanging from the outer rim, a little less once cut by the tip's "
                                      "plane (in 2D m^2, per metre of depth); the paper starts from the volume of "
                                      "1.03 s of injection", ge=0.0, le=1.0e-4)
-    stop_after_drops: Optional[int] = Field(None, description="End the run after this many drops have detached "
-                                            "(numerics.end_time still bounds it).", ge=1, le=1000)
-    drop_min_particles: int = Field(20, description="Detached clusters with fewer particles are satellites: "
-                                    "reported as events, left out of the drop statistics.", ge=1, le=100000)
+    stop_after_drops: Optional[int] = quantity(None, unit="1", description="End the run after this many drops have "
+                                               "detached (numerics.end_time still bounds it)", ge=1, le=1000)
+    drop_min_particles: int = quantity(20, unit="1", description="Detached clusters with fewer particles are "
+                                       "satellites: reported as events, left out of the drop statistics",
+                                       ge=1, le=100000)
     domain_width: float = quantity(unit="m", description="Width of the region around the tube (the ambient's tank "
                                    "with particles); liquid leaving it sideways stops the run", gt=0.0, le=1.0)
     depth_below_tip: float = quantity(unit="m", description="Depth of the region below the tip; with "

@@ -140,7 +140,7 @@ class KernelRadii(BaseModel):
 class Numerics(BaseModel):
     """Resolution, time stepping and solver settings."""
     model_config = STRICT
-    dimension: Literal[2, 3] = Field(2, description="2 (planar) or 3.")
+    dimension: Literal[2, 3] = quantity(2, unit="1", description="Space dimension: 2 (planar) or 3")
     l0: float = quantity(unit="m", description="Particle spacing", gt=1.0e-7, le=0.05)
     end_time: float = quantity(unit="s", description="Simulated time to reach", gt=0.0, le=1.0e5)
     output_interval: float = quantity(unit="s", description="Simulated time between stored frames", gt=0.0, le=1.0e5)

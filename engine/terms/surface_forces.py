@@ -78,7 +78,9 @@ class SurfaceForces:
                                       p.phase, FLUID, 0, sim.surface, _padded(p.wall_normal), sim.density, self.l0,
                                       self.re, **self.paper)
         if self.adhesion_tension is not None:
+            sim.timers.lap("tension")
             out += self.contact_line_acceleration(sim, neighbours)
+            sim.timers.lap("wettability")
         return out
 
     def contact_line_acceleration(self, sim, neighbours):

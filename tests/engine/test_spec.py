@@ -70,6 +70,27 @@ def test_schema_has_units_and_descriptions():
     assert '"unit": "m"' in schema and "Particle spacing [m]" in schema and "discriminator" in schema
 
 
+def test_every_number_in_the_schema_has_a_unit_and_a_description():
+    def numeric(prop):
+        return any(t in ("number", "integer") for t in [prop.get("type")] + [a.get("type") for a in prop.get("anyOf", [])])
+
+    missing = []
+
+    def walk(node, path):
+        if isinstance(node, dict):
+            for name, prop in node.get("properties", {}).items():
+                if isinstance(prop, dict) and numeric(prop) and not ("unit" in prop and prop.get("description")):
+                    missing.append(f"{path}.{name}")
+            for key, value in node.items():
+                walk(value, f"{path}/{key}")
+        elif isinstance(node, list):
+            for value in node:
+                walk(value, path)
+
+    walk(CaseSpec.model_json_schema(), "")
+    assert not missing
+
+
 def test_json_case_files_read_like_yaml(tmp_path):
     import yaml
     data = yaml.safe_load((CASES / "poiseuille_2d.yaml").read_text())
