@@ -29,6 +29,7 @@ FALLING_PREFILL = ["tension_model=potential", "prefill_volume=3.5e-8", "numerics
 RUNS = {
     "3d-preview-l0-1.67e-4-c2-0.1": ("catheter_preview_3d.yaml", []),
     "3d-preview-l0-1.67e-4-c2-0.05": ("catheter_preview_3d.yaml", ["numerics.time_step.viscous_capillary=0.05"]),
+    "3d-preview-l0-1.25e-4-c2-0.1": ("catheter_preview_3d.yaml", ["numerics.l0=1.25e-4"]),
     # the quick preview as it was until its drop grew: a pre-fill above the critical volume falling off at once
     "3d-falling-prefill-l0-1.67e-4-c2-0.1": ("catheter_preview_3d.yaml", FALLING_PREFILL),
     "3d-falling-prefill-l0-1.67e-4-c2-0.05": ("catheter_preview_3d.yaml", FALLING_PREFILL + [

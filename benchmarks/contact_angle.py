@@ -7,7 +7,7 @@ surface-pressure tension with the contact-line force (the default), and the pair
 density of water and mu = 0.05 Pa s, so that a 1 mm drop settles in a few tenths of a second.
 
 Writes docs/benchmarks/contact_angle.json and docs/benchmarks/contact_angle.png.
-Usage: python benchmarks/contact_angle.py [--quick | --only MODEL ... [--resolution]]
+Usage: python benchmarks/contact_angle.py [--quick | --only MODEL ... [--resolution] | --paper-options]
 """
 import argparse
 import json
@@ -34,6 +34,18 @@ MODELS = {
     "paper, recommended options": ("potential", {"model": "paper"}),
     "paper, curvature factor none": ("potential", {"model": "paper", "paper": {"curvature_factor": "none"}}),
 }
+# the paper's model with each other choice of its ambiguities A1-A7 (PHYSICS 4), one at a time, from the
+# recommended options and from the curvature factor off (the set whose runs last longest)
+PAPER_ALTERNATIVES = [("A1", "pair_sums", "all_neighbours"), ("A2", "tension_reference", "per_particle"),
+                      ("A3", "surface_normal", "liquid"), ("A4", "heaviside_input", "signed"),
+                      ("A5", "curvature_factor", "sin"), ("A6", "curvature_sign", "none"),
+                      ("A7", "dimension_factor", "one")]
+for ambiguity, option, choice in PAPER_ALTERNATIVES:
+    MODELS[f"paper, {ambiguity} {option}={choice}"] = ("potential", {"model": "paper", "paper": {option: choice}})
+for ambiguity, option, choice in PAPER_ALTERNATIVES:
+    if option != "curvature_factor":
+        MODELS[f"paper, curvature none, {ambiguity} {option}={choice}"] = (
+            "potential", {"model": "paper", "paper": {"curvature_factor": "none", option: choice}})
 RESOLVED = "surface pressure + contact line, energies (default)"      # the model of the resolution series
 
 
@@ -70,7 +82,8 @@ def plot(result, path):
     left.plot([0, 180], [0, 180], "k:", label="Young")
     for model, rows in result["angles"].items():
         ok = [r for r in rows if r["status"] == "completed" and r["contact_angle_deg"] is not None]
-        left.plot([r["young_angle_deg"] for r in ok], [r["contact_angle_deg"] for r in ok], "o-", label=model)
+        if ok:      # models whose every run failed (most of the paper's option sets) have no points
+            left.plot([r["young_angle_deg"] for r in ok], [r["contact_angle_deg"] for r in ok], "o-", label=model)
     left.set(xlabel="Young's angle (deg)", ylabel="emergent angle (deg)", title="2D sessile drop")
     left.legend(fontsize=7)
     for angle, rows in result["resolution"].items():
@@ -92,6 +105,8 @@ def main():
     parser.add_argument("--quick", action="store_true", help="two angles, one model, short runs (a smoke test)")
     parser.add_argument("--only", nargs="+", choices=list(MODELS), help="rerun these models only, keeping the other "
                         "rows of docs/benchmarks/contact_angle.json")
+    parser.add_argument("--paper-options", action="store_true", help="run the paper model's option sets only "
+                        "(one ambiguity changed at a time), keeping the other rows")
     parser.add_argument("--resolution", action="store_true", help="with --only: rerun the resolution series too")
     args = parser.parse_args()
     angles = [30.0, 90.0] if args.quick else [30.0, 60.0, 90.0, 120.0, 150.0]
@@ -99,6 +114,8 @@ def main():
     end_time = 0.05 if args.quick else 0.4
     result = {"end_time_s": end_time, "angles": {}, "resolution": {}}
     previous = ROOT / "docs" / "benchmarks" / "contact_angle.json"
+    if args.paper_options:
+        args.only = [name for name in MODELS if name.startswith("paper, A") or name.startswith("paper, curvature none, ")]
     if args.only:
         result = json.loads(previous.read_text())
         result.setdefault("resolution_model", "adhesion (Tier 1)")     # files written before the surface pressure
