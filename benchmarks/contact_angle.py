@@ -67,8 +67,13 @@ def measure(case, workdir):
     outcome = run_case(case, Path(workdir) / f"{case.name}.h5")
     wall = time.perf_counter() - started
     m = outcome.summary["metrics"]
+
+    def finite(value):      # a drop spread flat has no cap to fit: null, not NaN (which is not JSON)
+        return value if value is not None and math.isfinite(value) else None
+
     return {"status": outcome.status, "reason": outcome.reason, "young_angle_deg": m["young_angle_deg"],
-            "contact_angle_deg": m.get("contact_angle_deg"), "contact_angle_height_deg": m.get("contact_angle_height_deg"),
+            "contact_angle_deg": finite(m.get("contact_angle_deg")),
+            "contact_angle_height_deg": finite(m.get("contact_angle_height_deg")),
             "spurious_speed_m_s": m["spurious_speed_m_s"], "particles": outcome.summary["particles"],
             "steps": outcome.summary["steps"], "wall_time_s": wall,
             "ms_per_step": {k: 1e3 * v / max(1, outcome.summary["steps"]) for k, v in outcome.summary["timing_s"].items()}}
