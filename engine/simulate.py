@@ -297,7 +297,7 @@ class Simulation:
         pushing = self.in_equation & ~(self.surface & (p.kind == WALL)) if self.walls_one_sided else self.in_equation
         accel = gradient(p.position, nl.period, *nl.within(self.re_grad), p.pressure, fluid, pushing,
                          self.re_grad, self.n0_grad, numerics.gradient == "corrected",
-                         self.surface & self.surface_pressure, self.thin_wall)
+                         self.surface & self.surface_pressure, self.thin_wall, self.density)
         correction = -dt * accel[fluid] / self.density[fluid, None]
         p.velocity[fluid] += correction
         p.position[fluid] += dt * correction

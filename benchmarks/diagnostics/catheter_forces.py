@@ -52,7 +52,7 @@ def main(case_path, result_path, frame_index):
               f"{np.sum(mass[liquid] * a[liquid, -1]):+.3e}")
     g = gradient(p.position, nl.period, nl.start, nl.index, p.pressure, sim.is_fluid, sim.in_equation, sim.re_grad,
                  sim.n0_grad, case.numerics.gradient == "corrected",
-                 sim.surface if sim.surface_pressure else np.zeros(p.count, dtype=bool), sim.thin_wall)
+                 sim.surface if sim.surface_pressure else np.zeros(p.count, dtype=bool), sim.thin_wall, sim.density)
     print(f"  {'pressure gradient':26s} drop {-np.sum(sim.l0 ** d * g[drop, -1]):+.3e}   all liquid "
           f"{-np.sum(sim.l0 ** d * g[liquid, -1]):+.3e}")
     print(f"  {'reduced weight':26s} drop {-np.sum(mass[drop]) * case.body_acceleration():+.3e}   all liquid "

@@ -28,7 +28,8 @@ def acceleration_per_shift(re_l0, corrected, delta=0.01):
     rows = np.zeros(len(pos), bool)
     rows[i] = True
     grad = gradient(pos, nl.period, nl.start, nl.index, pressure, rows, np.ones(len(pos), bool), re,
-                    lattice_reference(2, re_l0)[0], corrected, np.zeros(len(pos), bool), np.zeros(len(pos), bool))
+                    lattice_reference(2, re_l0)[0], corrected, np.zeros(len(pos), bool), np.zeros(len(pos), bool),
+                    np.full(len(pos), RHO))
     return (-grad[i, 1] / RHO - G) / G / delta
 
 

@@ -40,10 +40,15 @@ def _solve_symmetric(dim, a00, a01, a02, a11, a12, a22, b0, b1, b2, smallest=COR
 
 
 @njit(cache=True, parallel=True)
-def gradient(pos, period, start, index, field, rows, include, re, n0, corrected, own_reference, capped):
-    """<grad phi>_i = (d/n0) sum (phi_j - phi^_i) r_ij w / r^2, phi^_i the local minimum, or phi_i itself where
-    ``own_reference`` is set (surface particles that hold a Young-Laplace pressure: a surface particle of high
-    curvature is then pushed inwards by its own pressure; engine/terms/surface_curvature.py).
+def gradient(pos, period, start, index, field, rows, include, re, n0, corrected, own_reference, capped, density):
+    """<grad phi>_i = (d/n0) sum (phi_j - phi^_i) r_ij w / r^2 [2 rho_i / (rho_i + rho_j)], phi^_i the local
+    minimum, or phi_i itself where ``own_reference`` is set (surface particles that hold a Young-Laplace pressure: a
+    surface particle of high curvature is then pushed inwards by its own pressure; engine/terms/surface_curvature.py).
+
+    The bracket weighs each pair as the PPE's Laplacian does (PHYSICS 2: 2/(rho_i + rho_j)), so that -grad/rho_i
+    is the pair-density acceleration the PPE solved for. It is exactly 1 between equal densities; across a
+    liquid-liquid interface of density ratio 10 the plain 1/rho_i form threw the light phase's particles about at
+    25 m/s (docs/wettability.md, "Stability").
 
     A ``capped`` neighbour (a particle of a wall thinner than the kernel) enters with at most phi_i: its one value
     stands for both of its faces, and the liquid on one face must not feel the pressure of the other (the bore's,
@@ -78,7 +83,7 @@ def gradient(pos, period, start, index, field, rows, include, re, n0, corrected,
                 continue
             c = w / (r * r)
             value = min(field[j], field[i]) if capped[j] else field[j]
-            f = (value - lowest) * c
+            f = (value - lowest) * c * (2.0 * density[i] / (density[i] + density[j]))
             g0 += f * dx
             g1 += f * dy
             g2 += f * dz

@@ -218,6 +218,20 @@ def test_droplet_in_an_ambient_runs_with_two_materials():
         assert math.isfinite(sim.step(sim.dt_towards(1.0)).max_speed)
 
 
+def test_a_drop_ten_times_denser_than_its_ambient_stays_calm():
+    """Density ratio 10 (issue 3): a square drop relaxing in a light ambient moves at the capillary speed,
+    about 0.1 m/s. With the plain -grad P/rho_i, which does not weigh pairs by density as the PPE does, it
+    reached 23 m/s within these 400 steps (docs/wettability.md, "Stability")."""
+    sim = _droplet("ambient={name: light, density: 100.0, viscosity: 1.0e-3, surface_energy: 0.0}",
+                   "interfacial_tension=0.0108", "box_size=3e-3", "numerics.pressure.negative=keep",
+                   "numerics.time_step.capillary=0.125")
+    fastest = 0.0
+    for _ in range(400):
+        sim.begin_step()
+        fastest = max(fastest, sim.step(sim.dt_towards(1.0)).max_speed)
+    assert fastest < 1.0
+
+
 def test_box_size_needs_an_ambient():
     from engine.spec import SpecError
     with pytest.raises(SpecError, match="box_size is the box of the ambient"):

@@ -50,6 +50,26 @@ def test_number_density_of_the_lattice_is_n0(dim):
     assert n[corner] < 0.5 * n[inside].min()
 
 
+def test_gradient_weighs_each_pair_by_the_pair_density():
+    """Between equal densities the pair weight 2 rho_i/(rho_i + rho_j) is exactly 1 (the same bits); a particle
+    among neighbours three times as dense gets half the gradient, which -grad/rho_i turns into the PPE's
+    2/(rho_i + rho_j) (PHYSICS 2)."""
+    re = 2.1 * L0
+    pos = lattice(2, 12)
+    nl = neighbours(pos, re)
+    rows = interior(pos, re)
+    n0 = lattice_reference(2, 2.1)[0]
+    nowhere = np.zeros(len(pos), bool)
+    args = (pos, nl.period, nl.start, nl.index, pos @ np.array([3.0, -2.0]), rows, np.ones(len(pos), bool), re, n0,
+            True, nowhere, nowhere)
+    uniform = gradient(*args, np.full(len(pos), 1000.0))
+    assert np.array_equal(uniform, gradient(*args, np.full(len(pos), 7.3)))
+    centre = np.argmin(((pos - pos.mean(axis=0)) ** 2).sum(axis=1))
+    density = np.full(len(pos), 3000.0)
+    density[centre] = 1000.0
+    assert np.allclose(gradient(*args, density)[centre], 0.5 * uniform[centre], rtol=1e-12)
+
+
 @pytest.mark.parametrize("dim,re_l0", [(2, 2.1), (2, 3.1), (3, 2.1)])
 def test_gradient_of_a_linear_field_is_exact_on_the_lattice(dim, re_l0):
     re = re_l0 * L0
@@ -61,7 +81,7 @@ def test_gradient_of_a_linear_field_is_exact_on_the_lattice(dim, re_l0):
     n0 = lattice_reference(dim, re_l0)[0]
     nowhere = np.zeros(len(pos), bool)
     out = gradient(pos, nl.period, nl.start, nl.index, field, rows, np.ones(len(pos), bool), re, n0, False, nowhere,
-                   nowhere)
+                   nowhere, np.ones(len(pos)))
     assert np.allclose(out[rows], slope, rtol=1e-10)
 
 
@@ -77,7 +97,8 @@ def test_corrected_gradient_is_exact_on_the_lattice_and_differs_off_it(dim):
         rows = interior(pos, re)
         args = (pos, nl.period, nl.start, nl.index, pos @ slope, rows, np.ones(len(pos), bool), re, n0)
         nowhere = np.zeros(len(pos), bool)
-        plain, corrected = gradient(*args, False, nowhere, nowhere), gradient(*args, True, nowhere, nowhere)
+        same = np.ones(len(pos))
+        plain, corrected = gradient(*args, False, nowhere, nowhere, same), gradient(*args, True, nowhere, nowhere, same)
         if jitter == 0.0:
             assert np.allclose(corrected[rows], slope, rtol=1e-10) and np.allclose(plain[rows], slope, rtol=1e-10)
         else:
@@ -105,7 +126,7 @@ def test_a_thin_wall_pushes_with_at_most_the_pressure_of_the_liquid_it_meets(dim
         pressure = np.full(len(pos), 10.0)
         pressure[beside] = p_beside
         return gradient(pos, nl.period, nl.start, nl.index, pressure, rows, np.ones(len(pos), bool), re, n0, False,
-                        nowhere, cap)[centre]
+                        nowhere, cap, np.ones(len(pos)))[centre]
     assert pushed(500.0, nowhere)[-1] > 0.0                                          # uncapped: pushed down hard
     assert np.allclose(pushed(500.0, capped), pushed(10.0, nowhere), atol=1e-12)     # capped at the own pressure
     assert np.allclose(pushed(4.0, capped), pushed(4.0, nowhere))                    # a lower one is not capped

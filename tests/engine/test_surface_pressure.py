@@ -83,7 +83,8 @@ def test_a_surface_particle_is_pushed_by_its_own_pressure(dim):
     own = rows.copy()
     args = (pos, nl.period, nl.start, nl.index, pressure, rows, np.ones(len(pos), bool), 2.1 * L0, 1.0, True)
     nowhere = np.zeros(len(pos), bool)
-    pushed, plain = gradient(*args, own, nowhere), gradient(*args, nowhere, nowhere)
+    same = np.ones(len(pos))
+    pushed, plain = gradient(*args, own, nowhere, same), gradient(*args, nowhere, nowhere, same)
     assert np.all(plain[top] == 0.0)
     assert pushed[top, -1] > 0.0 and np.abs(pushed[top, :-1]).max() < 1e-9 * abs(pushed[top, -1])   # -grad P: down
 
