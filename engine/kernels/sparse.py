@@ -4,7 +4,9 @@ The pressure equation and the implicit viscosity both assemble a symmetric posit
 matrix with the neighbour pattern, stored as the diagonal plus CSR off-diagonals over the
 unknowns only. ``solve_cg`` is Jacobi-preconditioned conjugate gradients, warm-started from the
 given ``x``; every loop is a numba ``prange`` so a solve never returns to Python between
-iterations. See docs/pressure-solver.md for the measurements that chose it.
+iterations. See docs/pressure-solver.md for the measurements that chose it. ``solve_cg_columns``
+runs the same iteration for up to three right-hand sides of one matrix (the viscous solve's
+velocity components) with one pass over the matrix per iteration.
 """
 import numpy as np
 from numba import njit, prange
