@@ -55,3 +55,14 @@ def test_short_lists_keep_the_full_lists_pairs_within_their_radius_in_order(peri
         assert list(index[start[i]:start[i + 1]]) == [j for j in full if j in near[i]]
     assert nl.within(0.1)[1].size > index.size
     assert nl.within(0.15)[1] is nl.index
+
+
+def test_particles_beyond_the_bounds_keep_their_neighbours():
+    """Binned into the edge cells, particles outside the list's box are still found (the edge cells reach out)."""
+    rng = np.random.default_rng(7)
+    pos = rng.uniform(-0.15, 1.15, (600, 3))
+    nl = NeighbourList(3, np.zeros(3), np.ones(3), np.zeros(3), 0.2, 0.05)
+    nl.build(pos)
+    expected = brute_force(pos, 0.25, np.zeros(3))
+    for i in range(len(pos)):
+        assert set(nl.index[nl.start[i]:nl.start[i + 1]]) == expected[i]
