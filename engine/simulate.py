@@ -121,7 +121,8 @@ class Simulation:
         pair_filter = None if tube is None else \
             (lambda pos, start, index: tube.filter_pairs(pos, start, index, self.particles.kind))
         reach = numerics.largest_radius(case.has_tension and case.tension_method())
-        short_radii = (self.re_n, self.re_grad, self.re_lap, self.re_visc, numerics.collision.distance * self.l0)
+        short_radii = (self.re_n, self.re_grad, self.re_lap, self.re_visc) + \
+            ((numerics.collision.distance * self.l0,) if numerics.collision.method == "impulse" else ())
         self.neighbours = NeighbourList(d, scene.lower, scene.upper, scene.period, reach,
                                         numerics.neighbour_skin * self.l0, pair_filter, short_radii)
         self._rebuilt = False
@@ -329,10 +330,14 @@ class Simulation:
         forces (None without tension, or where the tension is all in the surface pressure)."""
         p = self.particles
         body = np.broadcast_to(self.body, p.position.shape)
-        if self.surface_forces is None or not self.surface_forces.has_forces:
+        forces = self.surface_forces
+        if forces is None or not forces.has_forces:
             return body, None
-        surface = self.surface_forces.acceleration(self, self.neighbours)
+        surface = forces.pair_acceleration(self, self.neighbours)
         self.timers.lap("tension")
+        if forces.adhesion_tension is not None:
+            surface += forces.contact_line_acceleration(self, self.neighbours)
+            self.timers.lap("wettability")
         return body, surface
 
     def _predict(self, dt):

@@ -48,7 +48,7 @@ def gradient(pos, period, start, index, field, rows, include, re, n0, corrected,
     The bracket weighs each pair as the PPE's Laplacian does (PHYSICS 2: 2/(rho_i + rho_j)), so that -grad/rho_i
     is the pair-density acceleration the PPE solved for. It is exactly 1 between equal densities; across a
     liquid-liquid interface of density ratio 10 the plain 1/rho_i form threw the light phase's particles about at
-    25 m/s (docs/wettability.md, "Stability").
+    14-28 m/s (docs/wettability.md, "Stability").
 
     A ``capped`` neighbour (a particle of a wall thinner than the kernel) enters with at most phi_i: its one value
     stands for both of its faces, and the liquid on one face must not feel the pressure of the other (the bore's,

@@ -65,7 +65,16 @@ class SurfaceForces:
         return 0.5 * (viscous + math.sqrt(viscous ** 2 + 4.0 * (c1 * brackbill) ** 2))
 
     def acceleration(self, sim, neighbours):
-        """Surface-force acceleration (N, d) in m/s^2 at the current positions."""
+        """Surface-force acceleration (N, d) in m/s^2 at the current positions: the pair forces and, where the
+        wall's pull is a contact-line force, that force."""
+        out = self.pair_acceleration(sim, neighbours)
+        if self.adhesion_tension is not None:
+            out += self.contact_line_acceleration(sim, neighbours)
+        return out
+
+    def pair_acceleration(self, sim, neighbours):
+        """The pair forces' acceleration (N, d) in m/s^2: the potential's or the paper's (zero with the surface
+        pressure alone)."""
         p = sim.particles
         out = np.zeros_like(p.position)
         if self.uses_potential:
@@ -77,10 +86,6 @@ class SurfaceForces:
             out += paper_acceleration(p.position, neighbours.period, neighbours.start, neighbours.index, liquid_kind,
                                       p.phase, FLUID, 0, sim.surface, _padded(p.wall_normal), sim.density, self.l0,
                                       self.re, **self.paper)
-        if self.adhesion_tension is not None:
-            sim.timers.lap("tension")
-            out += self.contact_line_acceleration(sim, neighbours)
-            sim.timers.lap("wettability")
         return out
 
     def contact_line_acceleration(self, sim, neighbours):
