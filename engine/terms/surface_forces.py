@@ -64,17 +64,10 @@ class SurfaceForces:
         viscous = c2 * tau_mu
         return 0.5 * (viscous + math.sqrt(viscous ** 2 + 4.0 * (c1 * brackbill) ** 2))
 
-    def acceleration(self, sim, neighbours):
-        """Surface-force acceleration (N, d) in m/s^2 at the current positions: the pair forces and, where the
-        wall's pull is a contact-line force, that force."""
-        out = self.pair_acceleration(sim, neighbours)
-        if self.adhesion_tension is not None:
-            out += self.contact_line_acceleration(sim, neighbours)
-        return out
-
     def pair_acceleration(self, sim, neighbours):
-        """The pair forces' acceleration (N, d) in m/s^2: the potential's or the paper's (zero with the surface
-        pressure alone)."""
+        """The pair forces' acceleration (N, d) in m/s^2 at the current positions: the potential's or the paper's
+        (zero with the surface pressure alone). Where the wall's pull is a contact-line force, the step adds
+        :meth:`contact_line_acceleration` to it."""
         p = sim.particles
         out = np.zeros_like(p.position)
         if self.uses_potential:

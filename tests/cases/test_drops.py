@@ -89,6 +89,16 @@ def test_paper_model_replaces_the_liquid_potential():
     sim.begin_step()
     health = sim.step(sim.dt_towards(1e-4))
     assert math.isfinite(health.max_speed) and sim.timers.total["tension"] > 0
+    assert sim.timers.total["wettability"] == 0.0          # no contact-line force: the wall acts in the pair loop
+
+
+def test_the_contact_line_force_is_timed_as_wettability():
+    drop = load_case(CASES / "sessile_drop_2d.yaml", ["tension_model=surface_pressure"])
+    sim = Simulation(drop, build_scene(drop))
+    assert sim.surface_forces.adhesion_tension is not None
+    sim.begin_step()
+    sim.step(sim.dt_towards(1e-4))
+    assert sim.timers.total["wettability"] > 0.0
 
 
 @pytest.fixture(scope="module")
@@ -251,7 +261,7 @@ def test_each_paper_option_changes_the_force(option):
         sim = Simulation(case, build_scene(case))
         sim.begin_step()
         sim.step(1e-6)            # free-surface flags for the state
-        return sim.surface_forces.acceleration(sim, sim.neighbours)
+        return sim.surface_forces.pair_acceleration(sim, sim.neighbours)
     assert np.abs(force(f"wettability.paper.{option}") - force()).max() > 0.0
 
 
