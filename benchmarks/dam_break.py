@@ -21,9 +21,11 @@ from engine.io.results import ResultFile  # noqa: E402
 from engine.runner import run_case  # noqa: E402
 from engine.spec import load_case  # noqa: E402
 
-# numerics variants run at l0 = 4 mm: a looser pressure tolerance, other time-step factors, the other gradient
-VARIANTS = [["numerics.pressure.tolerance=1e-6"], ["numerics.time_step.cfl=0.1"], ["numerics.time_step.cfl=0.4"],
-            ["numerics.gradient=standard"]]
+# numerics variants, (l0 in m, overrides): a looser pressure tolerance, other time-step factors, the other gradient
+# at 4 mm, and the Jacobi-PCG pressure solver (the default before deflation) at 4 and 2.8 mm and in 3D
+VARIANTS = [(0.004, ["numerics.pressure.tolerance=1e-6"]), (0.004, ["numerics.time_step.cfl=0.1"]),
+            (0.004, ["numerics.time_step.cfl=0.4"]), (0.004, ["numerics.gradient=standard"]),
+            (0.004, ["numerics.pressure.method=jacobi_cg"]), (0.0028, ["numerics.pressure.method=jacobi_cg"])]
 
 
 def measure(case_file, overrides, workdir):
@@ -97,12 +99,16 @@ def main():
             rows.append(measure(ROOT / "cases/dam_break_2d.yaml", [f"numerics.l0={l0}"], workdir))
             print(json.dumps(rows[-1]), flush=True)
         # at one resolution: a looser pressure tolerance and other time-step factors (speed against error)
-        for variant in VARIANTS:
-            row = measure(ROOT / "cases/dam_break_2d.yaml", ["numerics.l0=0.004", *variant], workdir)
+        for l0, variant in VARIANTS:
+            row = measure(ROOT / "cases/dam_break_2d.yaml", [f"numerics.l0={l0}", *variant], workdir)
             row["variant"] = " ".join(v.removeprefix("numerics.") for v in variant)
             rows.append(row)
             print(json.dumps(rows[-1]), flush=True)
         rows.append(measure(ROOT / "cases/dam_break_3d.yaml", [], workdir))
+        print(json.dumps(rows[-1]), flush=True)
+        jacobi = ["numerics.pressure.method=jacobi_cg"]
+        rows.append(measure(ROOT / "cases/dam_break_3d.yaml", jacobi, workdir))
+        rows[-1]["variant"] = jacobi[0].removeprefix("numerics.")
         print(json.dumps(rows[-1]), flush=True)
     out = ROOT / "docs" / "benchmarks"
     out.mkdir(parents=True, exist_ok=True)

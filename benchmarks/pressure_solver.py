@@ -1,7 +1,8 @@
 """Pressure Poisson solver comparison on real PPE systems taken from a running 2D dam break.
 
 Compares, on the same matrices and to the same relative tolerance: the engine's numba Jacobi-PCG
-(cold and warm-started from the previous step's pressure), IC(0)-preconditioned CG in numba
+(cold and warm-started from the previous step's pressure), its deflated CG with cells of 4, 6 and 8 l0
+(engine/kernels/deflation.py, the default), IC(0)-preconditioned CG in numba
 (benchmarks/ic0.py; sequential triangular solves, factorisation included) and pyamg
 smoothed-aggregation AMG as a CG preconditioner (setup included, as the matrix changes every step). Writes docs/benchmarks/pressure_solver.json.
 Needs the ``bench`` extra (scipy, pyamg).
@@ -17,6 +18,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
+from engine.kernels.deflation import solve_deflated_cg  # noqa: E402
 from engine.kernels.sparse import solve_cg  # noqa: E402
 from engine.scene import build_scene  # noqa: E402
 from engine.simulate import Simulation  # noqa: E402
@@ -49,7 +51,7 @@ def main(l0=0.0028, tolerance=1e-8):
         if sim.steps % 60 != 0:
             continue
         # the state after the step is the next step's warm start; rebuild this step's system to measure it
-        _, indptr, indices, values, diag, rhs, guess = sim.pressure_system(dt)
+        rows, indptr, indices, values, diag, rhs, guess = sim.pressure_system(dt)
         n = len(diag)
         A = sp.csr_matrix((values, indices, indptr), shape=(n, n)) + sp.diags(diag)
         b_norm = np.linalg.norm(rhs)
@@ -66,6 +68,12 @@ def main(l0=0.0028, tolerance=1e-8):
             x, info = spla.cg(A, rhs, x0=guess.copy(), rtol=tolerance, M=M, maxiter=100000,
                               callback=lambda xk: count.__setitem__(0, count[0] + 1))
             return count[0], float(np.linalg.norm(rhs - A @ x) / b_norm)
+
+        positions = sim.particles.position[rows]
+        for cell in (4, 6, 8):
+            t, (it, res) = timed(lambda: solve_deflated_cg(indptr, indices, values, diag, rhs, guess.copy(), tolerance,
+                                                           100000, positions, cell * l0, sim.re_lap))
+            row[f"deflated_cg_{cell}l0_warm"] = {"seconds": t, "iterations": int(it), "residual": float(res)}
 
         t, (it, res) = timed(lambda: solve_ic_cg(indptr, indices, values, diag, rhs, guess.copy(), tolerance, 100000))
         row["ic0_cg_warm"] = {"seconds": t, "iterations": int(it), "residual": float(res)}

@@ -21,6 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from engine.kernels.deflation import solve_deflated_cg
 from engine.kernels.neighbours import NeighbourList
 from engine.kernels.operators import divergence, gradient
 from engine.kernels.sparse import solve_cg, solve_cg_columns
@@ -410,7 +411,13 @@ class Simulation:
     def _solve_pressure(self, dt):
         solver = self.numerics.pressure
         rows, indptr, indices, values, diag, rhs, x = self.pressure_system(dt)
-        iterations, residual = solve_cg(indptr, indices, values, diag, rhs, x, solver.tolerance, solver.max_iterations)
+        if solver.method == "deflated_cg":
+            iterations, residual = solve_deflated_cg(indptr, indices, values, diag, rhs, x, solver.tolerance,
+                                                     solver.max_iterations, self.particles.position[rows],
+                                                     solver.deflation_cell * self.l0, self.re_lap)
+        else:
+            iterations, residual = solve_cg(indptr, indices, values, diag, rhs, x, solver.tolerance,
+                                            solver.max_iterations)
         self._require_convergence("pressure solver", "pressure", solver, iterations, residual)
         scatter_pressure(rows, x, self.particles.pressure, self.clamp_negative, self.held)
         return iterations, residual

@@ -190,7 +190,11 @@ def drop_pairs_through_tube(pos, start, index, kind, wall_kind, dummy_kind, inne
         for m in range(start[i], start[i + 1]):
             j = index[m]
             moving = kind[i] != wall_kind and kind[i] != dummy_kind and kind[j] != wall_kind and kind[j] != dummy_kind
-            if moving and crosses_tube(pos, i, j, inner, outer, tip, top):
+            # tested from the lower index to the higher, so that i sees j exactly when j sees i: a segment that
+            # grazes the tube could otherwise round differently in the two directions, and the pressure
+            # equation would lose its symmetry (which the deflated CG needs)
+            first, second = (np.int64(i), np.int64(j)) if i < j else (np.int64(j), np.int64(i))
+            if moving and crosses_tube(pos, first, second, inner, outer, tip, top):
                 keep[m] = False
             else:
                 c += 1
