@@ -411,7 +411,9 @@ class Simulation:
     def _solve_pressure(self, dt):
         solver = self.numerics.pressure
         rows, indptr, indices, values, diag, rhs, x = self.pressure_system(dt)
-        if solver.method == "deflated_cg":
+        deflated = solver.method == "deflated_cg" or \
+            (solver.method == "auto" and len(rows) >= solver.deflation_min_unknowns)
+        if deflated:
             iterations, residual = solve_deflated_cg(indptr, indices, values, diag, rhs, x, solver.tolerance,
                                                      solver.max_iterations, self.particles.position[rows],
                                                      solver.deflation_cell * self.l0, self.re_lap)

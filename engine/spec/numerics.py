@@ -60,11 +60,14 @@ class FixedTimeStep(BaseModel):
 class PressureSolver(BaseModel):
     """Pressure Poisson equation with the mixed source of Tanaka & Masunaga 2010 (PHYSICS 1.8a)."""
     model_config = STRICT
-    method: Literal["jacobi_cg", "deflated_cg"] = Field(
-        "deflated_cg", description="Linear solver: Jacobi-preconditioned CG, or the same with a coarse correction over "
-        "cells of deflation_cell (deflated_cg; fewer iterations on large systems; see docs/pressure-solver.md).")
+    method: Literal["auto", "jacobi_cg", "deflated_cg"] = Field(
+        "auto", description="Linear solver: Jacobi-preconditioned CG (jacobi_cg), the same with a coarse correction "
+        "over cells of deflation_cell (deflated_cg: 3-9x fewer iterations on large systems), or auto: deflated_cg "
+        "for systems of at least deflation_min_unknowns unknowns, jacobi_cg below (docs/pressure-solver.md).")
     deflation_cell: float = quantity(6.0, unit="l0", description="Side of the cells whose particles form one "
                                      "aggregate of the deflated_cg coarse correction", ge=2.0, le=64.0)
+    deflation_min_unknowns: int = quantity(1000, unit="1", description="Smallest system that method auto solves "
+                                           "by deflated_cg", ge=0, le=100_000_000)
     tolerance: float = quantity(1.0e-8, unit="1", description="Relative residual ||r||/||b|| to reach",
                                 ge=1.0e-14, le=1.0e-2)
     max_iterations: int = quantity(5000, unit="1", description="Iterations before the run stops as not converged",

@@ -134,3 +134,24 @@ def test_catheter_pressure_equation_is_symmetric(case_file):
     entries = dict(zip(zip(rows.tolist(), indices.tolist()), values.tolist()))
     assert len(entries) == len(values)
     assert all(entries.get((j, i)) == v for (i, j), v in entries.items())
+
+
+def _dam_break_pressure(*overrides):
+    case = load_case(ROOT / "cases/dam_break_2d.yaml", ["numerics.l0=0.008", "numerics.end_time=0.02", *overrides])
+    sim = Simulation(case, build_scene(case))
+    while sim.t < 0.02 - 1e-12:
+        sim.begin_step()
+        sim.step(sim.dt_towards(0.02))
+    return sim.particles.pressure.copy(), int(sim.in_equation.sum())
+
+
+def test_auto_picks_the_solver_by_system_size():
+    """Method auto solves systems below deflation_min_unknowns (about 900 unknowns here) by Jacobi-PCG and larger
+    ones by the deflated CG, step for step as those methods do."""
+    auto, unknowns = _dam_break_pressure()
+    assert unknowns < 1000
+    jacobi, _ = _dam_break_pressure("numerics.pressure.method=jacobi_cg")
+    deflated, _ = _dam_break_pressure("numerics.pressure.method=deflated_cg")
+    low_threshold, _ = _dam_break_pressure("numerics.pressure.deflation_min_unknowns=100")
+    assert np.array_equal(auto, jacobi) and np.array_equal(low_threshold, deflated)
+    assert not np.array_equal(jacobi, deflated)
