@@ -4,7 +4,7 @@ Jacobi-PCG needs more iterations the more particles lie across the liquid (its e
 smooth, long-wave modes: 61 iterations at 1.1k particles, 235 at 12.6k in the 2D dam break). Subdomain
 deflation (Nicolaides 1987; Frank & Vuik 2001) removes those modes exactly: the unknowns are grouped into
 aggregates, the particles of one cubic cell of side ``size`` each, with Z the (unknowns x aggregates) matrix of
-ones that says which aggregate each unknown belongs to. With E = Z^T A Z (a small dense SPD matrix) and
+ones that says which aggregate each unknown belongs to. With E = Z^T A Z (a small banded SPD matrix) and
 P = I - A Z E^-1 Z^T, CG runs on the deflated system P A e = P r0 (the "DEF1" variant); the solution is
 e = Z E^-1 Z^T r0 + P^T e~. The deflated residual P r0 - P A e~ is the true residual of the final solution, so
 the stopping test is the same ||r|| <= tolerance ||b|| as ``solve_cg``'s. Each iteration adds to Jacobi-PCG a
@@ -19,7 +19,7 @@ from numba import njit, prange
 from engine.kernels.sparse import _step_and_precondition, _update_direction, dot, multiply, solve_cg
 
 BREAKDOWN = 1e3     # the deflated iteration is abandoned when its residual grows this many times over its start
-TRUE_RESIDUAL_SLACK = 10.0      # ... and redone by Jacobi-PCG when its true residual misses the tolerance this far
+TRUE_RESIDUAL_SLACK = 10.0      # ... polished by Jacobi-PCG when its true residual misses the tolerance by at most this
 
 
 @njit(cache=True, parallel=True)
@@ -52,7 +52,8 @@ def cell_aggregates(pos, size):
         for a in range(dim):
             c = c * extent[a] + min(int((pos[i, a] - lower[a]) / size), extent[a] - 1)
         cell[i] = c
-    # numbered in cell order, so that E is banded (neighbouring cells differ by at most one row of cells)
+    # numbered in cell order, so that E is banded (neighbouring cells are at most a row of cells apart in 2D, a
+    # plane of cells in 3D)
     number = np.full(extent.prod(), -1, dtype=np.int64)
     for i in range(n):
         number[cell[i]] = 0
@@ -85,12 +86,14 @@ def aggregate_members(aggregate, count):
 
 @njit(cache=True, parallel=True)
 def coarse_columns(indptr, indices, values, diag, aggregate, width):
-    """A Z by rows: for each unknown, the aggregates its row of A touches (at most ``width``) and the sums of
-    the row's entries over each; returns (aggregate ids (n, width), sums (n, width), count per row)."""
+    """A Z by rows: for each unknown, the aggregates its row of A touches and the sums of the row's entries over
+    each; returns (aggregate ids (n, width), sums (n, width), count per row, whether any row touched more than
+    ``width`` aggregates: then the caller must not use the result)."""
     n = diag.shape[0]
     ids = np.empty((n, width), dtype=np.int64)
     sums = np.zeros((n, width))
     used = np.zeros(n, dtype=np.int64)
+    overflow = 0
     for i in prange(n):
         ids[i, 0] = aggregate[i]
         sums[i, 0] = diag[i]
@@ -103,76 +106,80 @@ def coarse_columns(indptr, indices, values, diag, aggregate, width):
                     slot = s
                     break
             if slot < 0:
+                if k == width:
+                    overflow += 1
+                    break
                 slot = k
                 ids[i, k] = a
                 k += 1
             sums[i, slot] += values[m]
         used[i] = k
-    return ids, sums, used
+    return ids, sums, used, overflow > 0
 
 
 @njit(cache=True)
-def coarse_matrix(aggregate, ids, sums, used, count):
-    """E = Z^T A Z (count x count, dense) from the rows of A Z."""
-    e = np.zeros((count, count))
+def coarse_bandwidth(aggregate, ids, used):
+    """The largest |I - J| between two aggregates that A couples: E's band."""
+    band = 0
     for i in range(aggregate.shape[0]):
         for s in range(used[i]):
-            e[aggregate[i], ids[i, s]] += sums[i, s]
-    return e
-
-
-@njit(cache=True)
-def bandwidth(e):
-    """The largest |i - j| of a non-zero e[i, j]."""
-    k = e.shape[0]
-    band = 0
-    for i in range(k):
-        for j in range(i):
-            if e[i, j] != 0.0:
-                band = max(band, i - j)
-                break
+            band = max(band, abs(aggregate[i] - ids[i, s]))
     return band
 
 
 @njit(cache=True)
-def cholesky(e, band):
-    """Lower-triangular L with L L^T = e (dense storage, SPD, zero beyond ``band`` off the diagonal: L keeps that
-    band, so the cost is k band^2). In numba rather than numpy's LAPACK, whose own threads contend with numba's:
-    on two cores that made a deflated dam break five times slower."""
-    k = e.shape[0]
-    factor = np.zeros((k, k))
+def coarse_matrix(aggregate, ids, sums, used, count, band):
+    """E = Z^T A Z from the rows of A Z, in banded storage: e[I, I - J] holds E[I, J] for J <= I."""
+    e = np.zeros((count, band + 1))
+    for i in range(aggregate.shape[0]):
+        row = aggregate[i]
+        for s in range(used[i]):
+            offset = row - ids[i, s]
+            if offset >= 0:
+                e[row, offset] += sums[i, s]
+    return e
+
+
+@njit(cache=True)
+def cholesky(e):
+    """L with L L^T = E, both in the banded storage of ``coarse_matrix`` (l[i, i - j] = L[i, j]); the cost is
+    k band^2. In numba rather than numpy's LAPACK, whose own threads contend with numba's: on two cores that made a
+    deflated dam break five times slower."""
+    k, width = e.shape
+    band = width - 1
+    factor = np.zeros((k, width))
     for j in range(k):
         first = max(0, j - band)
-        acc = e[j, j]
+        acc = e[j, 0]
         for m in range(first, j):
-            acc -= factor[j, m] * factor[j, m]
-        if acc <= 0.0:
+            acc -= factor[j, j - m] * factor[j, j - m]
+        if not acc > 0.0:
             raise ValueError("coarse matrix of the deflated CG is not positive definite")
-        factor[j, j] = math.sqrt(acc)
+        factor[j, 0] = math.sqrt(acc)
         for i in range(j + 1, min(k, j + band + 1)):
-            acc = e[i, j]
+            acc = e[i, i - j]
             for m in range(max(first, i - band), j):
-                acc -= factor[i, m] * factor[j, m]
-            factor[i, j] = acc / factor[j, j]
+                acc -= factor[i, i - m] * factor[j, j - m]
+            factor[i, i - j] = acc / factor[j, 0]
     return factor
 
 
 @njit(cache=True)
-def _coarse_solve(factor, upper, band, rhs):
-    """E^-1 rhs with E = L L^T: ``factor`` is L, ``upper`` its transpose (rows contiguous for the back solve),
-    both zero beyond ``band``."""
-    k = rhs.shape[0]
+def _coarse_solve(factor, rhs):
+    """E^-1 rhs with E = L L^T, L in banded storage (``cholesky``)."""
+    k, width = factor.shape
+    band = width - 1
     y = np.empty(k)
     for i in range(k):
         acc = rhs[i]
         for j in range(max(0, i - band), i):
-            acc -= factor[i, j] * y[j]
-        y[i] = acc / factor[i, i]
+            acc -= factor[i, i - j] * y[j]
+        y[i] = acc / factor[i, 0]
     for i in range(k - 1, -1, -1):
         acc = y[i]
         for j in range(i + 1, min(k, i + band + 1)):
-            acc -= upper[i, j] * y[j]
-        y[i] = acc / upper[i, i]
+            acc -= factor[j, j - i] * y[j]
+        y[i] = acc / factor[i, 0]
     return y
 
 
@@ -214,7 +221,9 @@ def _transpose_columns(ids, sums, used, v, count):
 
 @njit(cache=True)
 def _solve_deflated(indptr, indices, values, diag, b, x, tolerance, max_iterations, aggregate, pointer, members,
-                    ids, sums, used, factor, upper, band):
+                    ids, sums, used, factor):
+    """DEF1 on A x = b from the given x, with the aggregates, the rows of A Z and E's factor set up; returns
+    (iterations, ||r|| / ||b|| of the recurrence), the residual infinite where the iteration broke down."""
     n = b.shape[0]
     count = pointer.shape[0] - 1
     b_norm = np.sqrt(dot(b, b))
@@ -226,10 +235,9 @@ def _solve_deflated(indptr, indices, values, diag, b, x, tolerance, max_iteratio
     for i in range(n):
         r0[i] = b[i] - r0[i]
     # r = P r0: the residual with its coarse part removed
-    coarse = _coarse_solve(factor, upper, band, _restrict(pointer, members, r0))
+    coarse = _coarse_solve(factor, _restrict(pointer, members, r0))
     r = np.empty(n)
-    _deflate(r0, ids, sums, used, coarse, r, r0)
-    x_coarse = coarse          # E^-1 Z^T r0, spread over the aggregates at the end
+    _deflate(r0, ids, sums, used, coarse, r, r0)      # (its dot product is not needed here)
     e = np.zeros(n)
     z = r / diag
     p = z.copy()
@@ -243,7 +251,7 @@ def _solve_deflated(indptr, indices, values, diag, b, x, tolerance, max_iteratio
         if not residual < breakdown:        # growing or NaN: A is not symmetric positive definite
             return iterations, np.inf
         multiply(indptr, indices, values, diag, p, ap)
-        t = _coarse_solve(factor, upper, band, _restrict(pointer, members, ap))
+        t = _coarse_solve(factor, _restrict(pointer, members, ap))
         alpha = rz / _deflate(ap, ids, sums, used, t, q, p)
         rr, rz_next = _step_and_precondition(e, r, z, p, q, diag, alpha)
         iterations += 1
@@ -251,9 +259,9 @@ def _solve_deflated(indptr, indices, values, diag, b, x, tolerance, max_iteratio
         _update_direction(z, p, rz_next / rz)
         rz = rz_next
     # x += Z E^-1 Z^T r0 + P^T e, with P^T e = e - Z E^-1 (A Z)^T e
-    back = _coarse_solve(factor, upper, band, _transpose_columns(ids, sums, used, e, count))
+    back = _coarse_solve(factor, _transpose_columns(ids, sums, used, e, count))
     for i in range(n):
-        x[i] += e[i] + x_coarse[aggregate[i]] - back[aggregate[i]]
+        x[i] += e[i] + coarse[aggregate[i]] - back[aggregate[i]]
     return iterations, residual
 
 
@@ -262,10 +270,13 @@ def solve_deflated_cg(indptr, indices, values, diag, b, x, tolerance, max_iterat
 
     ``positions`` (unknowns, d; m) place the unknowns in cells of side ``size`` (m); ``reach`` (m) is the
     largest distance between two unknowns that A couples, which bounds the aggregates one row can touch.
-    The deflation needs a symmetric A. Where its iteration breaks down anyway (the residual grows BREAKDOWN-fold),
-    does not converge, or ends with a true residual above TRUE_RESIDUAL_SLACK times the tolerance, the solve is
-    done again by plain Jacobi-PCG from the same start; the iterations of both are counted. The residual
-    returned is the true one.
+    The deflation needs a symmetric A, and its recurrence's residual is the true one only then, so the true
+    residual is checked at the end (one more product). Where it misses the tolerance by at most
+    TRUE_RESIDUAL_SLACK, Jacobi-PCG polishes the solution from there. Where the deflated iteration breaks down (its
+    residual grows BREAKDOWN-fold), does not converge, misses by more, or cannot be set up (positions that are
+    not finite, a row touching more aggregates than the bound, E not positive definite), the solve is done again
+    by Jacobi-PCG from the same start. The iterations of every part are counted, and the residual returned is
+    the true one.
     """
     if b.shape[0] == 0:
         return 0, 0.0
@@ -273,26 +284,34 @@ def solve_deflated_cg(indptr, indices, values, diag, b, x, tolerance, max_iterat
     iterations, residual = _setup_and_solve(indptr, indices, values, diag, b, x, tolerance, max_iterations,
                                             positions, size, reach)
     if residual <= tolerance:
-        # the recurrence's residual is the true one only for a symmetric A: check it (one more product)
         residual = true_residual(indptr, indices, values, diag, b, x)
-        if residual <= TRUE_RESIDUAL_SLACK * tolerance:
+        if residual <= tolerance:
             return iterations, residual
+        if residual <= TRUE_RESIDUAL_SLACK * tolerance:
+            more, residual = solve_cg(indptr, indices, values, diag, b, x, tolerance, max_iterations)
+            return iterations + more, residual
     x[:] = start
     more, residual = solve_cg(indptr, indices, values, diag, b, x, tolerance, max_iterations)
     return iterations + more, residual
 
 
 def _setup_and_solve(indptr, indices, values, diag, b, x, tolerance, max_iterations, positions, size, reach):
+    """Aggregates, A Z, E and its factor, then ``_solve_deflated``; (0, inf) where the set-up fails."""
+    if not np.isfinite(positions).all():
+        return 0, np.inf
     dim = positions.shape[1]
     aggregate, count = cell_aggregates(positions, size)
     pointer, members = aggregate_members(aggregate, count)
-    width = min(count, (math.ceil(2.0 * reach / size) + 1) ** dim)
-    ids, sums, used = coarse_columns(indptr, indices, values, diag, aggregate, width)
-    coarse = coarse_matrix(aggregate, ids, sums, used, count)
-    band = bandwidth(coarse)
+    # a ball of radius reach meets at most ceil(2 reach / size) + 1 cells along an axis, one more where a
+    # periodic axis wraps it onto the partial last cell; never more than the row's entries plus its own
+    longest_row = int(np.diff(indptr).max()) + 1 if len(indptr) > 1 else 1
+    width = min(count, longest_row, (math.ceil(2.0 * reach / size) + 2) ** dim)
+    ids, sums, used, overflow = coarse_columns(indptr, indices, values, diag, aggregate, width)
+    if overflow:
+        return 0, np.inf
     try:
-        factor = cholesky(coarse, band)
+        factor = cholesky(coarse_matrix(aggregate, ids, sums, used, count, coarse_bandwidth(aggregate, ids, used)))
     except ValueError:          # E is not positive definite, so neither is A
         return 0, np.inf
     return _solve_deflated(indptr, indices, values, diag, b, x, tolerance, max_iterations, aggregate, pointer,
-                           members, ids, sums, used, factor, np.ascontiguousarray(factor.T), band)
+                           members, ids, sums, used, factor)

@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from engine.kernels.deflation import bandwidth, cell_aggregates, cholesky, solve_deflated_cg
+from engine.kernels.deflation import cell_aggregates, cholesky, solve_deflated_cg
 from engine.kernels.sparse import solve_cg
 from engine.scene import build_scene
 from engine.simulate import Simulation
@@ -42,6 +42,15 @@ def test_cells_are_numbered_compactly_in_cell_order():
     assert list(aggregate) == [2, 0, 1, 2, 0]
 
 
+def banded(e, band):
+    """The banded storage of ``coarse_matrix``: out[i, i - j] = e[i, j] for 0 <= i - j <= band."""
+    out = np.zeros((len(e), band + 1))
+    for i in range(len(e)):
+        for j in range(max(0, i - band), i + 1):
+            out[i, i - j] = e[i, j]
+    return out
+
+
 def test_banded_cholesky_matches_numpy():
     rng = np.random.default_rng(3)
     k, band = 40, 5
@@ -50,13 +59,12 @@ def test_banded_cholesky_matches_numpy():
         for j in range(max(0, i - band), i):
             e[i, j] = e[j, i] = -rng.uniform(0.1, 1.0)
     e += np.diag(-e.sum(axis=1) + 1.0)
-    assert bandwidth(e) == band
-    assert np.allclose(cholesky(e, band), np.linalg.cholesky(e), rtol=0, atol=1e-12)
+    assert np.allclose(cholesky(banded(e, band)), banded(np.linalg.cholesky(e), band), rtol=0, atol=1e-12)
 
 
 def test_coarse_matrix_that_is_not_positive_definite_is_refused():
     with pytest.raises(ValueError, match="not positive definite"):
-        cholesky(np.array([[1.0, 2.0], [2.0, 1.0]]), 1)
+        cholesky(banded(np.array([[1.0, 2.0], [2.0, 1.0]]), 1))
 
 
 def test_lattice_poisson_is_solved_in_a_fraction_of_the_jacobi_iterations():
@@ -99,10 +107,10 @@ def test_dam_break_pressure_system_gives_the_jacobi_pressure():
         sim.step(dt)
     rows, indptr, indices, values, diag, rhs, guess = sim.pressure_system(dt)
     jacobi, deflated = guess.copy(), guess.copy()
-    solve_cg(indptr, indices, values, diag, rhs, jacobi, 1e-10, 10000)
+    jacobi_iterations, _ = solve_cg(indptr, indices, values, diag, rhs, jacobi, 1e-10, 10000)
     iterations, _ = solve_deflated_cg(indptr, indices, values, diag, rhs, deflated, 1e-10, 10000,
                                       sim.particles.position[rows], 6 * sim.l0, sim.re_lap)
-    assert iterations > 0
+    assert 0 < iterations < jacobi_iterations / 2       # deflated, not the fallback
     assert np.abs(deflated - jacobi).max() <= 1e-7 * np.abs(jacobi).max()
 
 
@@ -118,6 +126,22 @@ def test_an_unsymmetric_system_is_solved_by_the_jacobi_fallback():
     iterations, residual = solve_deflated_cg(indptr, indices, values, diag, b, x, 1e-9, 10000, grid, 6.0, 1.0)
     assert residual <= 1e-9
     assert np.linalg.norm(b - a @ x) / np.linalg.norm(b) == pytest.approx(residual, rel=1e-2)
+    alone = np.zeros_like(b)
+    jacobi_iterations, _ = solve_cg(indptr, indices, values, diag, b, alone, 1e-9, 10000)
+    assert np.array_equal(x, alone) and iterations > jacobi_iterations     # redone by Jacobi-PCG from the start
+
+
+def test_a_row_beyond_the_aggregate_bound_falls_back_instead_of_overflowing():
+    """Couplings reaching further than the ``reach`` given would touch more aggregates per row than the arrays
+    hold (periodic axes can do that too); the set-up notices and the solve is done by Jacobi-PCG."""
+    indptr, indices, values, diag, matrix = laplacian_like(300, 10)
+    pos = np.random.default_rng(11).uniform(0.0, 10.0, (300, 2))
+    b = np.random.default_rng(12).normal(size=300)
+    x = np.zeros(300)
+    iterations, residual = solve_deflated_cg(indptr, indices, values, diag, b, x, 1e-10, 1000, pos, 1.0, 0.1)
+    alone = np.zeros(300)
+    assert (iterations, residual) == solve_cg(indptr, indices, values, diag, b, alone, 1e-10, 1000)
+    assert np.array_equal(x, alone) and np.allclose(matrix @ x, b, atol=1e-8 * np.linalg.norm(b))
 
 
 @pytest.mark.parametrize("case_file", ["catheter_two_phase_2d.yaml", "catheter_coarse_3d.yaml"])

@@ -86,21 +86,33 @@ def test_the_page_loads_shows_the_job_and_the_canvas_is_not_blank(browser, servi
         page.close()
 
 
+def picture_change(page, before, timeout=10.0):
+    """The canvas once it differs from ``before`` (or after ``timeout`` s, under load the redraw can lag the
+    label) and the fraction of its pixels that changed."""
+    deadline = time.monotonic() + timeout
+    while True:
+        time.sleep(0.5)
+        now = scene_pixels(page)
+        changed = float((np.abs(before - now).sum(axis=2) > 90).mean())
+        if changed > 0.005 or time.monotonic() > deadline:
+            return now, changed
+
+
 def test_replay_moves_the_scene_when_the_slider_moves(browser, service, dam_break):
     page = show_dam_break(browser, service, dam_break)
     try:
+        time.sleep(1.5)
+        collapsed = scene_pixels(page)          # frame 16, shown on opening
         slider = page.get_by_role("slider")
         slider.focus()
         slider.press("Home")
         wait_for_text(page, "frame 1/16")
-        time.sleep(1.5)
-        first = scene_pixels(page)
+        standing, changed = picture_change(page, collapsed)
+        assert changed > 0.005, changed         # back to the standing column: another picture
         slider.press("End")
         wait_for_text(page, "frame 16/16")
-        time.sleep(1.5)
-        last = scene_pixels(page)
-        changed = float((np.abs(first - last).sum(axis=2) > 90).mean())
-        assert changed > 0.005, changed        # the column has collapsed: the picture is another one
+        _, changed = picture_change(page, standing)
+        assert changed > 0.005, changed         # the column has collapsed again
     finally:
         page.close()
 
