@@ -62,7 +62,7 @@ class PressureSolver(BaseModel):
     model_config = STRICT
     method: Literal["auto", "jacobi_cg", "deflated_cg"] = Field(
         "auto", description="Linear solver: Jacobi-preconditioned CG (jacobi_cg), the same with a coarse correction "
-        "over cells of deflation_cell (deflated_cg: 3-9x fewer iterations on large systems), or auto: deflated_cg "
+        "over cells of deflation_cell (deflated_cg: 2-9x fewer iterations on the systems measured), or auto: deflated_cg "
         "for systems of at least deflation_min_unknowns unknowns, jacobi_cg below (docs/pressure-solver.md).")
     deflation_cell: float = quantity(6.0, unit="l0", description="Side of the cells whose particles form one "
                                      "aggregate of the deflated_cg coarse correction", ge=2.0, le=64.0)
