@@ -17,14 +17,14 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
+import cases  # noqa: E402
 from engine.spec import load_case  # noqa: E402
 from named_runs import measure_named_runs, write_runs  # noqa: E402
 
 EXPERIMENT_VOLUME_M3, EXPERIMENT_INTERVAL_S = 1.80e-8, 10.48
 OUT = ROOT / "docs" / "benchmarks" / "catheter.json"
 
-FALLING_PREFILL = ["tension_model=potential", "prefill_volume=3.5e-8", "numerics.end_time=0.3",
-                   "numerics.output_interval=0.01"]
+FALLING_PREFILL = [f"{key}={value}" for key, value in cases.FALLING_PREFILL.items()]
 # name: (case file, overrides)
 RUNS = {
     "3d-preview-l0-1.67e-4-c2-0.1": ("catheter_preview_3d.yaml", []),

@@ -132,14 +132,11 @@ def test_the_drop_plot_shows_a_single_tiny_volume():
     assert figure.layout.xaxis.range[1] > 0.165 and figure.layout.yaxis2.range[1] > 0.165
 
 
-# the quick preset's scene with a pre-fill above its critical volume, which falls off after about 200 steps (the
-# preview itself grows its drop for 1.55 s, about three minutes here): the viewer's event list is under test, not the drop
-FALLING_PREFILL = {"tension_model": "potential", "prefill_volume": 3.5e-8, "numerics.end_time": 0.3,
-                   "numerics.output_interval": 0.01}
-
-
 def test_a_drop_event_of_the_quick_preview_appears_in_the_list(browser, service):
-    """The quick preset's scene (catheter_preview_3d) with a drop that falls at once, followed live."""
+    """The quick preset's scene (catheter_preview_3d) with a drop that falls at once (``cases.FALLING_PREFILL``: the
+    preview itself grows its drop for about two seconds, three minutes here), followed live: the viewer's event
+    list is under test, not the drop."""
+    from cases import FALLING_PREFILL
     from web.viewer import PRESETS
     status, job = service.call("POST", "/jobs", {"case": PRESETS["quick"], "overrides": FALLING_PREFILL})
     assert status == 201
