@@ -1,4 +1,6 @@
 """Deflated CG of the pressure equation (engine/kernels/deflation.py) against direct solves and Jacobi-PCG."""
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -9,7 +11,7 @@ from engine.simulate import Simulation
 from engine.spec import load_case
 from tests.engine.test_sparse import laplacian_like
 
-ROOT = __import__("pathlib").Path(__file__).resolve().parents[2]
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def lattice_poisson(side, spacing=1.0):
