@@ -2,7 +2,7 @@
 
 Compares, on the same matrices and to the same relative tolerance: the engine's numba Jacobi-PCG
 (cold and warm-started from the previous step's pressure), its deflated CG with cells of 4, 6 and 8 l0
-(engine/kernels/deflation.py, the default), IC(0)-preconditioned CG in numba
+(engine/kernels/deflation.py, the default from 1000 unknowns), IC(0)-preconditioned CG in numba
 (benchmarks/ic0.py; sequential triangular solves, factorisation included) and pyamg
 smoothed-aggregation AMG as a CG preconditioner (setup included, as the matrix changes every step). Writes docs/benchmarks/pressure_solver.json.
 Needs the ``bench`` extra (scipy, pyamg).
