@@ -16,24 +16,19 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from engine.kernels.sparse import _step_and_precondition, _update_direction, dot, multiply, solve_cg
+from engine.kernels.sparse import _step_and_precondition, _update_direction, dot, multiply, residual_of, solve_cg
 
 BREAKDOWN = 1e3     # the deflated iteration is abandoned when its residual grows this many times over its start
 TRUE_RESIDUAL_SLACK = 10.0      # ... polished by Jacobi-PCG when its true residual misses the tolerance by at most this
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True)
 def true_residual(indptr, indices, values, diag, b, x):
     """||b - A x|| / ||b|| (||b - A x|| where b = 0)."""
-    rr = 0.0
-    bb = 0.0
-    for i in prange(diag.shape[0]):
-        row = b[i] - diag[i] * x[i]
-        for m in range(indptr[i], indptr[i + 1]):
-            row -= values[m] * x[indices[m]]
-        rr += row * row
-        bb += b[i] * b[i]
-    return math.sqrt(rr / bb) if bb > 0.0 else math.sqrt(rr)
+    r = np.empty(b.shape[0])
+    residual_of(indptr, indices, values, diag, b, x, r)
+    bb = dot(b, b)
+    return math.sqrt(dot(r, r) / bb) if bb > 0.0 else math.sqrt(dot(r, r))
 
 
 @njit(cache=True)
@@ -231,9 +226,7 @@ def _solve_deflated(indptr, indices, values, diag, b, x, tolerance, max_iteratio
         x[:] = 0.0
         return 0, 0.0
     r0 = np.empty(n)
-    multiply(indptr, indices, values, diag, x, r0)
-    for i in range(n):
-        r0[i] = b[i] - r0[i]
+    residual_of(indptr, indices, values, diag, b, x, r0)
     # r = P r0: the residual with its coarse part removed
     coarse = _coarse_solve(factor, _restrict(pointer, members, r0))
     r = np.empty(n)

@@ -23,6 +23,16 @@ def multiply(indptr, indices, values, diag, x, out):
 
 
 @njit(cache=True, parallel=True)
+def residual_of(indptr, indices, values, diag, b, x, out):
+    """out = b - A x, each row summed as ``multiply`` sums it."""
+    for i in prange(diag.shape[0]):
+        acc = diag[i] * x[i]
+        for m in range(indptr[i], indptr[i + 1]):
+            acc += values[m] * x[indices[m]]
+        out[i] = b[i] - acc
+
+
+@njit(cache=True, parallel=True)
 def dot(a, b):
     acc = 0.0
     for i in prange(a.shape[0]):
@@ -78,9 +88,7 @@ def solve_cg(indptr, indices, values, diag, b, x, tolerance, max_iterations):
         x[:] = 0.0
         return 0, 0.0
     r = np.empty(n)
-    multiply(indptr, indices, values, diag, x, r)
-    for i in range(n):
-        r[i] = b[i] - r[i]
+    residual_of(indptr, indices, values, diag, b, x, r)
     z = r / diag
     p = z.copy()
     ap = np.empty(n)
