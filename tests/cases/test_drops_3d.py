@@ -23,8 +23,8 @@ def _sessile_3d(run_case, *overrides):
 
 def test_sessile_drop_3d_angle_within_5_degrees(run_case):
     """The issue's one 3D angle: Young 60 deg (gamma^s = gamma^sl + gamma^l / 2) on the shipped 3D drop, which
-    spreads to it from the hemisphere (measured 60.7 deg). The case as shipped, at Young 90 deg, misses the bar
-    (78.5 deg: `droplab run cases/sessile_drop_3d.yaml --json`; 85.5 at Young 120; docs/wettability.md); it is
+    spreads to it from the hemisphere (measured 60.6 deg). The case as shipped, at Young 90 deg, misses the bar
+    (79.5 deg: `droplab run cases/sessile_drop_3d.yaml --json`; 84.2 at Young 120; docs/wettability.md); it is
     not run here, to keep the suite within its time."""
     angle, young = _sessile_3d(run_case, "solid.surface_energy=0.0154", "plate_width=3.6e-3")
     assert young == pytest.approx(60.0, abs=0.01)
