@@ -22,6 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from engine.kernels.deflation import solve_deflated_cg
+from engine.kernels.health import count_outside, non_finite, speed_extremes
 from engine.kernels.neighbours import NeighbourList
 from engine.kernels.operators import divergence, gradient
 from engine.kernels.sparse import solve_cg, solve_cg_columns
@@ -30,7 +31,8 @@ from engine.particles import DUMMY, FLUID, INFLOW, WALL, Particles
 from engine.terms.collision import collide
 from engine.terms.free_surface import detect_free_surface
 from engine.terms.number_density import density_error, number_density
-from engine.terms.pressure import assemble_pressure_system, gather_guess, number_unknowns, scatter_pressure
+from engine.terms.pressure import (assemble_pressure_system, correct_velocities, gather_guess, number_unknowns,
+                                   scatter_pressure)
 from engine.terms.shifting import Shifting
 from engine.terms.surface_forces import SurfaceForces
 from engine.terms.viscosity import assemble_viscous_system, explicit_viscous_acceleration
@@ -300,19 +302,15 @@ class Simulation:
         accel = gradient(p.position, nl.period, *nl.within(self.re_grad), p.pressure, fluid, pushing,
                          self.re_grad, self.n0_grad, numerics.gradient == "corrected",
                          self.surface & self.surface_pressure, self.thin_wall, self.density)
-        correction = -dt * accel[fluid] / self.density[fluid, None]
-        p.velocity[fluid] += correction
-        p.position[fluid] += dt * correction
+        correct_velocities(p.velocity, p.position, accel, self.density, fluid, dt)
         if self.shifting is not None:
             p.position += self.shifting.displacements(self)
         if self.thin_walls:
             self.scene.tube.keep_out(p.position, p.velocity, fluid)
         self._wrap()
 
-        speed = np.sqrt((p.velocity[fluid] ** 2).sum(axis=1))
-        self.max_speed = float(speed.max()) if speed.size else 0.0
-        change = np.sqrt(((p.velocity[fluid] - velocity_before[fluid]) ** 2).sum(axis=1))
-        self.max_acceleration = max(float(change.max()) / dt if change.size else 0.0, float(np.linalg.norm(self.body)))
+        self.max_speed, change = speed_extremes(p.velocity, velocity_before, fluid)
+        self.max_acceleration = max(change / dt, float(np.linalg.norm(self.body)))
         error_mean, error_max = density_error(self.n, p.kind, self.surface, self.n0, FLUID)
         self.t += dt
         self.steps += 1
@@ -441,15 +439,12 @@ class Simulation:
     def _check(self, health):
         p = self.particles
         fluid = self.is_fluid
-        for name, values in (("position", p.position[fluid]), ("velocity", p.velocity[fluid]),
-                             ("pressure", p.pressure[fluid])):
-            if not np.isfinite(values).all():
+        for name, bad in zip(("position", "velocity", "pressure"), non_finite(p.position, p.velocity, p.pressure, fluid)):
+            if bad:
                 raise SimulationFailed(f"non-finite {name} at t = {self.t:.6g} s (step {self.steps})")
-        bounded = self.scene.period <= 0
-        pos = p.position[fluid][:, bounded]
-        outside = (pos < self.scene.lower[bounded]).any(axis=1) | (pos > self.scene.upper[bounded]).any(axis=1)
-        if outside.any():
-            raise SimulationFailed(f"{int(outside.sum())} particles left the domain at t = {self.t:.6g} s (step {self.steps}); "
+        outside = count_outside(p.position, fluid, self.scene.lower, self.scene.upper, self.scene.period <= 0)
+        if outside:
+            raise SimulationFailed(f"{outside} particles left the domain at t = {self.t:.6g} s (step {self.steps}); "
                        f"max speed {health.max_speed:.3g} m/s")
         if self.numerics.time_step.policy == "fixed" and health.max_speed * health.dt > self.l0:
             raise SimulationFailed(f"unstable at the fixed time step: a particle moved {health.max_speed * health.dt / self.l0:.3g} "

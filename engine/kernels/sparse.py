@@ -225,6 +225,22 @@ def solve_cg_columns(indptr, indices, values, diag, b, x, tolerance, max_iterati
     return iterations, residual
 
 
+@njit(cache=True, parallel=True)
+def compact_rows(room, counts, padded_indices, padded_values):
+    """CSR (indptr, int32 indices, values) from rows filled in padded storage: row r's ``counts[r]`` entries start
+    at ``room[r]``. An assembly fills each row in the room of its neighbour list in one pass over the pairs,
+    instead of a pass that counts the entries and a second that fills them; the packed arrays are the same."""
+    indptr = prefix_sum(counts)
+    indices = np.empty(indptr[-1], dtype=np.int32)
+    values = np.empty(indptr[-1])
+    for row in prange(counts.shape[0]):
+        source, target = room[row], indptr[row]
+        for k in range(counts[row]):
+            indices[target + k] = padded_indices[source + k]
+            values[target + k] = padded_values[source + k]
+    return indptr, indices, values
+
+
 @njit(cache=True)
 def prefix_sum(counts):
     indptr = np.zeros(counts.shape[0] + 1, dtype=np.int64)

@@ -18,7 +18,7 @@ import numpy as np
 from numba import njit, prange
 
 from engine.kernels.neighbours import distance_squared
-from engine.kernels.sparse import prefix_sum
+from engine.kernels.sparse import compact_rows
 from engine.kernels.weight import weight
 
 
@@ -39,31 +39,27 @@ def assemble_pressure_system(pos, period, start, index, unknown, count, in_equat
                              compressibility_diag, divergence, divergence_weight, n, n0, gamma, dt, held):
     """CSR matrix (indptr, indices, values, diag) and right-hand side of the PPE; ``held`` is the pressure of
     the particles outside the system (the surface's Dirichlet value: 0, or sigma kappa with surface-pressure
-    tension), which enters the right-hand side."""
+    tension), which enters the right-hand side. One pass over the pairs fills each row into the room its
+    neighbour list gives it; ``compact_rows`` then packs the rows (see there)."""
     rows = np.empty(count, dtype=np.int64)
     for i in range(unknown.shape[0]):
         if unknown[i] >= 0:
             rows[unknown[i]] = i
-    counts = np.zeros(count, dtype=np.int64)
-    re2 = re * re
-    for row in prange(count):
+    room = np.empty(count + 1, dtype=np.int64)
+    room[0] = 0
+    for row in range(count):
         i = rows[row]
-        c = 0
-        for m in range(start[i], start[i + 1]):
-            j = index[m]
-            if unknown[j] >= 0 and distance_squared(pos, i, j, period) < re2:
-                c += 1
-        counts[row] = c
-    indptr = prefix_sum(counts)
-    indices = np.empty(indptr[-1], dtype=np.int64)
-    values = np.empty(indptr[-1])
+        room[row + 1] = room[row] + start[i + 1] - start[i]
+    padded_indices = np.empty(room[-1], dtype=np.int32)
+    padded_values = np.empty(room[-1])
+    counts = np.empty(count, dtype=np.int64)
     diag = np.empty(count)
     rhs = np.empty(count)
     for row in prange(count):
         i = rows[row]
         d = compressibility_diag
         known = 0.0
-        k = indptr[row]
+        k = room[row]
         for m in range(start[i], start[i + 1]):
             j = index[m]
             if not in_equation[j]:
@@ -74,13 +70,15 @@ def assemble_pressure_system(pos, period, start, index, unknown, count, in_equat
             c = laplacian_coefficient * w * 2.0 / (density[i] + density[j])
             d += c
             if unknown[j] >= 0:
-                indices[k] = unknown[j]
-                values[k] = -c
+                padded_indices[k] = unknown[j]
+                padded_values[k] = -c
                 k += 1
             else:
                 known += c * held[j]
+        counts[row] = k - room[row]
         diag[row] = d
         rhs[row] = known - divergence_weight * divergence[i] / dt + gamma * (n[i] - n0) / (dt * dt * n0)
+    indptr, indices, values = compact_rows(room, counts, padded_indices, padded_values)
     return rows, indptr, indices, values, diag, rhs
 
 
@@ -100,3 +98,15 @@ def gather_guess(rows, pressure):
     for row in range(rows.shape[0]):
         guess[row] = pressure[rows[row]]
     return guess
+
+
+@njit(cache=True, parallel=True)
+def correct_velocities(velocity, position, acceleration, density, fluid, dt):
+    """The projection's corrector on fluid particles (PHYSICS 1, step 4): u -= dt a / rho with a the pressure
+    gradient, and r moves by dt times that change."""
+    for i in prange(velocity.shape[0]):
+        if fluid[i]:
+            for axis in range(velocity.shape[1]):
+                change = -dt * acceleration[i, axis] / density[i]
+                velocity[i, axis] += change
+                position[i, axis] += dt * change

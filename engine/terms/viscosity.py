@@ -15,7 +15,7 @@ import numpy as np
 from numba import njit, prange
 
 from engine.kernels.neighbours import distance_squared
-from engine.kernels.sparse import prefix_sum
+from engine.kernels.sparse import compact_rows
 from engine.kernels.weight import weight
 from engine.terms.walls import mirror_factor
 
@@ -28,7 +28,8 @@ def _pair_viscosity(mu_i, mu_j):
 @njit(cache=True, parallel=True)
 def assemble_viscous_system(pos, vel, period, start, index, kind, fluid_kind, density, viscosity, wall_normal,
                             wall_depth, closest_gap, re, laplacian_coefficient, forcing, dt):
-    """CSR matrix over fluid particles and one right-hand side column per velocity component."""
+    """CSR matrix over fluid particles and one right-hand side column per velocity component, filled in one pass
+    over the pairs (``compact_rows``)."""
     n, dim = pos.shape
     unknown = np.full(n, -1, dtype=np.int64)
     count = 0
@@ -40,19 +41,14 @@ def assemble_viscous_system(pos, vel, period, start, index, kind, fluid_kind, de
     for i in range(n):
         if unknown[i] >= 0:
             rows[unknown[i]] = i
-    re2 = re * re
-    counts = np.zeros(count, dtype=np.int64)
-    for row in prange(count):
+    room = np.empty(count + 1, dtype=np.int64)
+    room[0] = 0
+    for row in range(count):
         i = rows[row]
-        c = 0
-        for m in range(start[i], start[i + 1]):
-            j = index[m]
-            if unknown[j] >= 0 and distance_squared(pos, i, j, period) < re2:
-                c += 1
-        counts[row] = c
-    indptr = prefix_sum(counts)
-    indices = np.empty(indptr[-1], dtype=np.int64)
-    values = np.empty(indptr[-1])
+        room[row + 1] = room[row] + start[i + 1] - start[i]
+    padded_indices = np.empty(room[-1], dtype=np.int32)
+    padded_values = np.empty(room[-1])
+    counts = np.empty(count, dtype=np.int64)
     diag = np.empty(count)
     rhs = np.empty((dim, count))
     for row in prange(count):
@@ -60,7 +56,7 @@ def assemble_viscous_system(pos, vel, period, start, index, kind, fluid_kind, de
         d = density[i] / dt
         for a in range(dim):
             rhs[a, row] = density[i] * (vel[i, a] / dt + forcing[i, a])
-        k = indptr[row]
+        k = room[row]
         for m in range(start[i], start[i + 1]):
             j = index[m]
             w = weight(np.sqrt(distance_squared(pos, i, j, period)), re)
@@ -69,8 +65,8 @@ def assemble_viscous_system(pos, vel, period, start, index, kind, fluid_kind, de
             if unknown[j] >= 0:
                 c = laplacian_coefficient * w * _pair_viscosity(viscosity[i], viscosity[j])
                 d += c
-                indices[k] = unknown[j]
-                values[k] = -c
+                padded_indices[k] = unknown[j]
+                padded_values[k] = -c
                 k += 1
             else:     # the wall mirrors particle i itself, so the pair viscosity is i's own
                 c = laplacian_coefficient * w * viscosity[i]
@@ -78,7 +74,9 @@ def assemble_viscous_system(pos, vel, period, start, index, kind, fluid_kind, de
                 d += beta * c
                 for a in range(dim):
                     rhs[a, row] += beta * c * vel[j, a]
+        counts[row] = k - room[row]
         diag[row] = d
+    indptr, indices, values = compact_rows(room, counts, padded_indices, padded_values)
     return rows, indptr, indices, values, diag, rhs
 
 
