@@ -72,7 +72,7 @@ def aggregate_members(aggregate, count):
     for k in range(count):
         pointer[k + 1] += pointer[k]
     fill = pointer[:-1].copy()
-    members = np.empty(aggregate.shape[0], dtype=np.int64)
+    members = np.empty(aggregate.shape[0], dtype=np.int32)
     for i in range(aggregate.shape[0]):
         members[fill[aggregate[i]]] = i
         fill[aggregate[i]] += 1
@@ -85,9 +85,9 @@ def coarse_columns(indptr, indices, values, diag, aggregate, width):
     each; returns (aggregate ids (n, width), sums (n, width), count per row, whether any row touched more than
     ``width`` aggregates: then the caller must not use the result)."""
     n = diag.shape[0]
-    ids = np.empty((n, width), dtype=np.int64)
+    ids = np.empty((n, width), dtype=np.int32)
     sums = np.zeros((n, width))
-    used = np.zeros(n, dtype=np.int64)
+    used = np.zeros(n, dtype=np.int32)
     overflow = 0
     for i in prange(n):
         ids[i, 0] = aggregate[i]

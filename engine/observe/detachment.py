@@ -127,7 +127,7 @@ class DetachmentProbe(Observer):
         if nl.reference is None or nl.reference.shape != p.position.shape:
             return None
         liquid = self._liquid(sim)
-        labels = label_clusters(p.position, nl.start, nl.index, liquid, LINK * sim.l0)
+        labels = label_clusters(p.position, *nl.within(LINK * sim.l0), liquid, LINK * sim.l0)
         return liquid, labels, np.unique(labels[liquid & self._touching_the_tube(sim)])
 
     def on_step(self, sim, health):
