@@ -106,6 +106,11 @@ class ClientView:
         self.framed = False         # whether the camera has been aimed at the current run
         self.camera_ready = threading.Event()     # the browser has sent its camera (aiming earlier is undone)
         client.camera.on_update(lambda _: self.camera_ready.set())
+        # viser connects a client once its first camera message is in, before this view exists, so that message
+        # never reaches the callback above; without this a view waited for a second one, which a browser that is
+        # left alone may never send, and kept viser's default camera, far from the run
+        if getattr(getattr(client.camera, "_state", None), "update_timestamp", 0.0):
+            self.camera_ready.set()
         self._build_gui()
         threading.Thread(target=self._loop, daemon=True, name=f"view-{client.client_id}").start()
 
@@ -273,8 +278,9 @@ class ClientView:
             if self.frame_index == count - 1:
                 self.playing = False
         self.frame_index = min(self.frame_index, count - 1)
+        # the last entry turns true when the camera can be aimed, so a frame drawn before that is drawn again
         key = (self.run_id, self.frame_index, self.colour_menu.value, count if self.follow.value else 0,
-               self.framed)
+               self.framed or self.camera_ready.is_set())
         if key != self.shown:
             frame = self.file.frame(self.frame_index)
             self._show(frame)

@@ -88,9 +88,10 @@ class SurfaceForces:
         surface = sim.surface & sim.is_fluid
         is_wall = p.kind == WALL
         faces, face_depth, face_dry, reaches = self.contact_faces(sim, neighbours)
-        edge = contact_line_edge(p.position, nl.period, nl.start, nl.index, sim.is_fluid, face_dry.any(axis=1),
-                                 self.l0)
-        normals = outward_normals(p.position, nl.period, nl.start, nl.index, surface | edge, sim.in_equation,
+        # kernels of a short reach walk the short list that holds it (the same pairs, in the same order)
+        edge = contact_line_edge(p.position, nl.period, *nl.within(EDGE_REACH * self.l0), sim.is_fluid,
+                                 face_dry.any(axis=1), self.l0)
+        normals = outward_normals(p.position, nl.period, *nl.within(self.re_normal), surface | edge, sim.in_equation,
                                   self.re_normal)
         kappa = surface_curvature(p.position, nl.period, nl.start, nl.index, surface, normals, self.curvature_radius,
                                   (self.dimension - 1) / self.l0)
@@ -102,18 +103,19 @@ class SurfaceForces:
         # not in the pressure equation) can tilt into the wall so that no fit agrees with it, and a contact line
         # without a site stays pinned (a Table 2 drop stopped at 40 deg); such a particle is fitted about its
         # normal among all particles
-        orphans = without_site_nearby(p.position, nl.period, nl.start, nl.index, edge & ~surface,
+        orphans = without_site_nearby(p.position, nl.period, *nl.within(EDGE_REACH * self.l0), edge & ~surface,
                                       np.isfinite(self.contact_cosine), EDGE_REACH * self.l0)
         if orphans.any():
-            filled_normals = outward_normals(p.position, nl.period, nl.start, nl.index, orphans,
+            filled_normals = outward_normals(p.position, nl.period, *nl.within(self.re_normal), orphans,
                                              np.ones(p.count, dtype=np.bool_), self.re_normal)
             extra, cosine = contact_line_forces(*args, orphans, is_wall, faces, face_depth, face_dry, reaches,
                                                 normals, filled_normals, *tail)
             rescued = np.isfinite(cosine)
             force[rescued] = extra[rescued]
             self.contact_cosine[rescued] = cosine[rescued]
-        return spread_line_force(p.position, nl.period, nl.start, nl.index, force, sim.is_fluid, sim.density, self.l0,
-                                 min(SPREAD * self.l0, self.curvature_radius))
+        spread = min(SPREAD * self.l0, self.curvature_radius)
+        return spread_line_force(p.position, nl.period, *nl.within(spread), force, sim.is_fluid, sim.density, self.l0,
+                                 spread)
 
     def contact_faces(self, sim, neighbours):
         """The wall surfaces a contact line can run on: each wall particle's own (its no-slip normal and depth),
@@ -143,7 +145,7 @@ class SurfaceForces:
         (engine/terms/surface_curvature.py)."""
         p, d = sim.particles, self.dimension
         surface = sim.surface & sim.is_fluid
-        normals = outward_normals(p.position, neighbours.period, neighbours.start, neighbours.index, surface,
+        normals = outward_normals(p.position, neighbours.period, *neighbours.within(self.re_normal), surface,
                                   sim.in_equation, self.re_normal)
         kappa = surface_curvature(p.position, neighbours.period, neighbours.start, neighbours.index, surface, normals,
                                   self.curvature_radius, (d - 1) / self.l0)
