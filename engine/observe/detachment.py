@@ -127,7 +127,9 @@ class DetachmentProbe(Observer):
         if nl.reference is None or nl.reference.shape != p.position.shape:
             return None
         liquid = self._liquid(sim)
-        labels = label_clusters(p.position, *nl.within(LINK * sim.l0), liquid, LINK * sim.l0)
+        # the list was refreshed before the step's last moves (collisions, the corrector): a short list with a skin's
+        # room beyond the link still holds every linked pair
+        labels = label_clusters(p.position, *nl.within(LINK * sim.l0 + nl.skin), liquid, LINK * sim.l0)
         return liquid, labels, np.unique(labels[liquid & self._touching_the_tube(sim)])
 
     def on_step(self, sim, health):
