@@ -85,10 +85,21 @@ def _neighbour_cell(home, offset, cells_per_axis, periodic):
     return result
 
 
+@njit(cache=True, inline="always")
+def _pair_class(r2, cutoffs):
+    """The first of the ascending ``cutoffs`` that a pair at squared distance r2 lies within (len(cutoffs) if none)."""
+    k = 0
+    while k < cutoffs.shape[0] and r2 >= cutoffs[k] * cutoffs[k]:
+        k += 1
+    return k
+
+
 @njit(cache=True, parallel=True)
 def _scan_pairs(pos, period, cutoff, cell_of, cell_start, cell_members, cells_per_axis, periodic,
-                offsets, capacity, buffer):
-    """Neighbours of particle i go to buffer[i * capacity:]; returns the true counts (may exceed capacity)."""
+                offsets, capacity, buffer, cutoffs, class_buffer):
+    """Neighbours of particle i go to buffer[i * capacity:], and the class of each pair (``_pair_class`` of the
+    short lists' ``cutoffs``) to the same place in ``class_buffer``; returns the true counts (may exceed
+    capacity)."""
     n = pos.shape[0]
     cutoff2 = cutoff * cutoff
     counts = np.zeros(n, dtype=np.int64)
@@ -107,21 +118,54 @@ def _scan_pairs(pos, period, cutoff, cell_of, cell_start, cell_members, cells_pe
                 continue
             for m in range(cell_start[c], cell_start[c + 1]):
                 j = cell_members[m]
-                if j != i and distance_squared(pos, i, j, period) < cutoff2:
+                if j == i:
+                    continue
+                r2 = distance_squared(pos, i, j, period)
+                if r2 < cutoff2:
                     if found < capacity:
                         buffer[base + found] = j
+                        class_buffer[base + found] = _pair_class(r2, cutoffs)
                     found += 1
         counts[i] = found
     return counts
 
 
 @njit(cache=True, parallel=True)
-def _compact(buffer, capacity, counts, start):
+def _compact(buffer, class_buffer, capacity, counts, start):
+    """The pairs and their classes out of the scan's fixed-capacity rows, packed."""
     index = np.empty(start[-1], dtype=np.int32)
+    classes = np.empty(start[-1], dtype=np.int8)
     for i in prange(counts.shape[0]):
         for k in range(counts[i]):
             index[start[i] + k] = buffer[i * capacity + k]
-    return index
+            classes[start[i] + k] = class_buffer[i * capacity + k]
+    return index, classes
+
+
+@njit(cache=True, parallel=True)
+def _keep_pairs(start, index, classes, keep):
+    """The pairs where ``keep`` holds, with their classes, each particle's in the same order."""
+    n = start.shape[0] - 1
+    counts = np.zeros(n, dtype=np.int64)
+    for i in prange(n):
+        c = 0
+        for m in range(start[i], start[i + 1]):
+            if keep[m]:
+                c += 1
+        counts[i] = c
+    kept_start = np.zeros(n + 1, dtype=np.int64)
+    for i in range(n):
+        kept_start[i + 1] = kept_start[i] + counts[i]
+    kept_index = np.empty(kept_start[n], dtype=index.dtype)
+    kept_classes = np.empty(kept_start[n], dtype=classes.dtype)
+    for i in prange(n):
+        k = kept_start[i]
+        for m in range(start[i], start[i + 1]):
+            if keep[m]:
+                kept_index[k] = index[m]
+                kept_classes[k] = classes[m]
+                k += 1
+    return kept_start, kept_index, kept_classes
 
 
 @njit(cache=True, parallel=True)
@@ -135,22 +179,6 @@ def max_displacement(pos, reference, period):
             r2 += dx * dx
         worst[i] = r2
     return np.sqrt(worst.max()) if n > 0 else 0.0
-
-
-@njit(cache=True, parallel=True)
-def _pair_classes(pos, period, start, index, cutoffs):
-    """For each pair of (start, index): the first of the ascending ``cutoffs`` it lies within (len(cutoffs) if
-    none), from one distance per pair."""
-    classes = np.empty(index.shape[0], dtype=np.int8)
-    last = cutoffs.shape[0]
-    for i in prange(start.shape[0] - 1):
-        for m in range(start[i], start[i + 1]):
-            r2 = distance_squared(pos, i, index[m], period)
-            k = 0
-            while k < last and r2 >= cutoffs[k] * cutoffs[k]:
-                k += 1
-            classes[m] = k
-    return classes
 
 
 @njit(cache=True, parallel=True)
@@ -206,7 +234,8 @@ class NeighbourList:
         self.index = np.zeros(0, dtype=np.int32)
         self.reference = None
         self.builds = 0
-        self.pair_filter = pair_filter    # callable(pos, start, index) -> (start, index): pairs a thin wall hides
+        self.pair_filter = pair_filter    # callable(pos, start, index) -> keep (one bool per pair): a thin wall hides
+                                          # the pairs it leaves out
         self.radii = sorted(r for r in set(radii) if r < cutoff_radius)
         self._within = {}                 # radius -> (start, index) of the pairs within radius + skin
 
@@ -234,22 +263,23 @@ class NeighbourList:
     def build(self, pos):
         """One pass into a fixed-capacity buffer, repeated with a larger capacity if some particle overflows it."""
         cell_of, cell_start, members = _bin_particles(pos, self.lower, self.cell_size, self.cells_per_axis)
+        cutoffs = np.array(self.radii, dtype=np.float64) + self.skin
         while True:
             buffer = np.empty(pos.shape[0] * self.capacity, dtype=np.int32)
+            class_buffer = np.empty(pos.shape[0] * self.capacity, dtype=np.int8)
             counts = _scan_pairs(pos, self.period, self.cutoff, cell_of, cell_start, members, self.cells_per_axis,
-                                 self.periodic, self.offsets, self.capacity, buffer)
+                                 self.periodic, self.offsets, self.capacity, buffer, cutoffs, class_buffer)
             most = int(counts.max()) if counts.size else 0
             if most <= self.capacity:
                 break
             self.capacity = int(1.25 * most) + 8
         self.start = np.zeros(pos.shape[0] + 1, dtype=np.int64)
         np.cumsum(counts, out=self.start[1:])
-        self.index = _compact(buffer, self.capacity, counts, self.start)
+        self.index, classes = _compact(buffer, class_buffer, self.capacity, counts, self.start)
         if self.pair_filter is not None:
-            self.start, self.index = self.pair_filter(pos, self.start, self.index)
+            self.start, self.index, classes = _keep_pairs(self.start, self.index, classes,
+                                                          self.pair_filter(pos, self.start, self.index))
         if self.radii:
-            cutoffs = np.array(self.radii) + self.skin
-            classes = _pair_classes(pos, self.period, self.start, self.index, cutoffs)
             for k, radius in enumerate(self.radii):
                 self._within[radius] = _pairs_of_class(self.start, self.index, classes, k)
         self.reference = pos.copy()

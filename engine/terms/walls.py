@@ -45,7 +45,7 @@ class TubeWall:
     """A vertical tube around the axis x = 0 (and y = 0), from its tip up to ``top``; radii and heights in m.
 
     The tube is thinner than the kernel radius, so liquid in the bore and liquid on the outer wall would
-    otherwise see each other through it. :meth:`filter_pairs` removes every pair of moving particles whose
+    otherwise see each other through it. :meth:`filter_pairs` marks for removal every pair of moving particles whose
     segment passes through the tube's solid, shrunk by ``margin`` on the curved faces (so that neighbours
     in a film around the tube, whose chord grazes the staircase surface, still interact), once per
     neighbour-list build.
@@ -57,8 +57,9 @@ class TubeWall:
     margin: float
 
     def filter_pairs(self, pos, start, index, kind):
-        return drop_pairs_through_tube(pos, start, index, kind, WALL, DUMMY, self.inner + self.margin,
-                                       self.outer - self.margin, self.tip, self.top)
+        """Which pairs of the neighbour list to keep (one bool per pair)."""
+        return pairs_clear_of_tube(pos, start, index, kind, WALL, DUMMY, self.inner + self.margin,
+                                   self.outer - self.margin, self.tip, self.top)
 
     def contact_faces(self, pos, wall_normal, thin_wall, is_fluid, faces, depth, l0):
         """The tube's surfaces for a contact line (engine/terms/surface_forces.py ``contact_faces``): gives the
@@ -180,13 +181,12 @@ def crosses_tube(pos, i, j, inner, outer, tip, top):
 
 
 @njit(cache=True, parallel=True)
-def drop_pairs_through_tube(pos, start, index, kind, wall_kind, dummy_kind, inner, outer, tip, top):
-    """The neighbour list (start, index) without pairs of moving particles that see each other through the tube."""
+def pairs_clear_of_tube(pos, start, index, kind, wall_kind, dummy_kind, inner, outer, tip, top):
+    """For each pair of the neighbour list (start, index): False where two moving particles see each other through
+    the tube, True otherwise."""
     n = start.shape[0] - 1
     keep = np.ones(index.shape[0], dtype=np.bool_)
-    counts = np.zeros(n, dtype=np.int64)
     for i in prange(n):
-        c = 0
         for m in range(start[i], start[i + 1]):
             j = index[m]
             moving = kind[i] != wall_kind and kind[i] != dummy_kind and kind[j] != wall_kind and kind[j] != dummy_kind
@@ -196,17 +196,4 @@ def drop_pairs_through_tube(pos, start, index, kind, wall_kind, dummy_kind, inne
             first, second = (np.int64(i), np.int64(j)) if i < j else (np.int64(j), np.int64(i))
             if moving and crosses_tube(pos, first, second, inner, outer, tip, top):
                 keep[m] = False
-            else:
-                c += 1
-        counts[i] = c
-    new_start = np.zeros(n + 1, dtype=np.int64)
-    for i in range(n):
-        new_start[i + 1] = new_start[i] + counts[i]
-    new_index = np.empty(new_start[n], dtype=index.dtype)
-    for i in prange(n):
-        k = new_start[i]
-        for m in range(start[i], start[i + 1]):
-            if keep[m]:
-                new_index[k] = index[m]
-                k += 1
-    return new_start, new_index
+    return keep

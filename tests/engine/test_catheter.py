@@ -13,7 +13,7 @@ from engine.scene import build_scene
 from engine.scene.catheter import tube_radii
 from engine.simulate import Simulation
 from engine.spec import SpecError, load_case
-from engine.terms.walls import crosses_tube, drop_pairs_through_tube, push_out_of_tube
+from engine.terms.walls import crosses_tube, pairs_clear_of_tube, push_out_of_tube
 from tests.conftest import CASES
 
 L0 = 1e-4
@@ -57,9 +57,32 @@ def test_the_filter_keeps_pairs_with_walls_and_drops_pairs_through_them():
     kind = np.array([FLUID, FLUID, WALL, INFLOW], dtype=np.int8)
     nl = NeighbourList(2, [-1e-3, -1e-3], [1e-3, 2e-3], [0.0, 0.0], 4.2 * L0, 0.1 * L0)
     nl.build(pos)
-    start, index = drop_pairs_through_tube(pos, nl.start, nl.index, kind, WALL, 2, INNER, OUTER, 0.0, TOP)
-    neighbours = {i: set(index[start[i]:start[i + 1]]) for i in range(4)}
+    keep = pairs_clear_of_tube(pos, nl.start, nl.index, kind, WALL, 2, INNER, OUTER, 0.0, TOP)
+    neighbours = {i: {int(nl.index[m]) for m in range(nl.start[i], nl.start[i + 1]) if keep[m]} for i in range(4)}
     assert neighbours[0] == {2, 3} and neighbours[1] == {2} and neighbours[2] == {0, 1, 3}
+
+
+def test_the_filtered_list_keeps_each_short_list_in_the_full_list_s_order():
+    """A list built with the tube's filter: the short lists hold exactly the kept pairs within their radius plus
+    the skin, in the order of the full list."""
+    pos = np.array([[x * L0, z * L0] for x in np.arange(-1.0, 8.0) for z in np.arange(0.0, 9.0)])
+    pos = pos + np.random.default_rng(3).uniform(-0.2, 0.2, pos.shape) * L0
+    kind = np.full(len(pos), FLUID, dtype=np.int8)
+    kind[np.abs(pos[:, 0] - 3.5 * L0) < 0.6 * L0] = WALL
+    skin = 0.1 * L0
+    nl = NeighbourList(2, [-2e-3, -1e-3], [9e-3, 9e-3], [0.0, 0.0], 4.2 * L0, skin,
+                       pair_filter=lambda p, start, index: pairs_clear_of_tube(p, start, index, kind, WALL, 2, INNER,
+                                                                               OUTER, 0.0, TOP),
+                       radii=(0.5 * L0, 2.1 * L0))
+    nl.build(pos)
+    keep = pairs_clear_of_tube(pos, nl.start, nl.index, kind, WALL, 2, INNER, OUTER, 0.0, TOP)
+    assert keep.all()                               # the built list is the filtered one
+    for radius in (0.5 * L0, 2.1 * L0):
+        start, index = nl.within(radius)
+        for i in range(len(pos)):
+            full = nl.index[nl.start[i]:nl.start[i + 1]]
+            expected = [j for j in full if np.linalg.norm(pos[j] - pos[i]) < radius + skin]
+            assert index[start[i]:start[i + 1]].tolist() == [int(j) for j in expected]
 
 
 @pytest.mark.parametrize("dimension", [2, 3])
@@ -214,9 +237,12 @@ def test_the_tubes_filter_blocks_the_lowest_row_through_the_wall():
     kind = np.full(4, FLUID, dtype=np.int8)
     nl = NeighbourList(2, [-1e-3, -1e-3], [1e-3, 2e-3], [0.0, 0.0], 4.5 * L0, 0.1 * L0)
     nl.build(pos)
-    start, index = tube.filter_pairs(pos, nl.start, nl.index, kind)
-    assert 1 not in set(index[start[0]:start[1]])      # through the wall's lowest row: blocked
-    assert 3 in set(index[start[2]:start[3]])          # below the tip: free
+    keep = tube.filter_pairs(pos, nl.start, nl.index, kind)
+
+    def kept(i):
+        return {int(nl.index[m]) for m in range(nl.start[i], nl.start[i + 1]) if keep[m]}
+    assert 1 not in kept(0)                             # through the wall's lowest row: blocked
+    assert 3 in kept(2)                                 # below the tip: free
     assert tube.holds(np.array([[3.5 * L0, 0.5 * L0], [1.5 * L0, 0.5 * L0]])).tolist() == [True, False]
 
 
