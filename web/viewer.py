@@ -90,7 +90,9 @@ class ClientView:
         self.viewer, self.client = viewer, client
         self.runs = viewer.runs
         self.stop = threading.Event()
-        self.lock = threading.Lock()
+        # the update thread and viser's callback threads share the view's state; re-entrant, because setting a
+        # GUI value from the update thread calls that control's callbacks at once, in the same thread
+        self.lock = threading.RLock()
         self.file = None
         self.run_id = None
         self.shown = None           # (run id, frame index, colour mode) on screen
@@ -214,15 +216,25 @@ class ClientView:
             self.client.scene.add_point_cloud("/beside", np.zeros((0, 3), np.float32), (0, 0, 0), visible=False)
 
     def _slid(self, _):
-        if self.slider.value != self.frame_index:
-            self.follow.value = False
-            self.frame_index = int(self.slider.value)
+        with self.lock:     # not between the update thread's reading of follow and its drawing of the frame
+            if self.slider.value != self.frame_index:
+                self.follow.value = False
+                self.frame_index = int(self.slider.value)
+                self.play_position = float(self.frame_index)      # playback goes on from where the slider is
 
     def _toggle_play(self):
-        self.playing = not self.playing
-        if self.playing:
-            self.follow.value = False
-            self.play_position = float(self.frame_index)
+        with self.lock:
+            self.playing = not self.playing
+            if self.playing:
+                self.follow.value = False
+                self.play_position = float(self.frame_index)
+
+    def _select_run(self, label):
+        """Show the run ``label`` in the menu and the scene (the menu's callback chooses it when the value changes)."""
+        if self.run_menu.value == label:
+            self._choose(label)
+        else:
+            self.run_menu.value = label
 
     def _redraw(self):
         self.shown = None
@@ -251,8 +263,7 @@ class ClientView:
             if current in options:
                 self.run_menu.value = current
             elif self.run_id is None and options[0] != "(no runs yet)":
-                self.run_menu.value = options[0]
-                self._choose(options[0])
+                self._select_run(options[0])
         comparisons = ("(none)", *self.runs.comparisons())
         if tuple(self.compare_menu.options) != comparisons:
             self.compare_menu.options = comparisons
@@ -306,7 +317,7 @@ class ClientView:
                                   point_shading="flat", precision="float32")
             self.walls_drawn = (self.run_id, len(walls))
         self.legend.content = legend
-        if not self.framed and self.camera_ready.is_set():
+        if not self.framed and self.camera_ready.is_set() and len(points):
             self._frame_camera(points)
             self.framed = True
 
@@ -404,8 +415,7 @@ class ClientView:
             self._refresh_menus()
             for run_id, label, _ in self.runs.list():
                 if run_id == answer["id"]:
-                    self.run_menu.value = label
-                    self._choose(label)
+                    self._select_run(label)
         else:
             error = answer.get("error", {}) if isinstance(answer, dict) else {}
             lines = [f"- `{p['field']}`: {p['message']}" if p.get("field") else f"- {p['message']}"

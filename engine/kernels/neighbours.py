@@ -277,8 +277,10 @@ class NeighbourList:
         np.cumsum(counts, out=self.start[1:])
         self.index, classes = _compact(buffer, class_buffer, self.capacity, counts, self.start)
         if self.pair_filter is not None:
-            self.start, self.index, classes = _keep_pairs(self.start, self.index, classes,
-                                                          self.pair_filter(pos, self.start, self.index))
+            keep = np.asarray(self.pair_filter(pos, self.start, self.index), dtype=np.bool_)
+            if keep.shape != self.index.shape:
+                raise ValueError(f"pair filter gave {keep.shape} flags for {self.index.shape[0]} pairs")
+            self.start, self.index, classes = _keep_pairs(self.start, self.index, classes, keep)
         if self.radii:
             for k, radius in enumerate(self.radii):
                 self._within[radius] = _pairs_of_class(self.start, self.index, classes, k)
