@@ -181,30 +181,6 @@ def max_displacement(pos, reference, period):
     return np.sqrt(worst.max()) if n > 0 else 0.0
 
 
-@njit(cache=True, parallel=True)
-def _pairs_of_class(start, index, classes, most):
-    """The pairs whose class is at most ``most``, each particle's in the same order."""
-    n = start.shape[0] - 1
-    counts = np.zeros(n, dtype=np.int64)
-    for i in prange(n):
-        c = 0
-        for m in range(start[i], start[i + 1]):
-            if classes[m] <= most:
-                c += 1
-        counts[i] = c
-    sub_start = np.zeros(n + 1, dtype=np.int64)
-    for i in range(n):
-        sub_start[i + 1] = sub_start[i] + counts[i]
-    sub_index = np.empty(sub_start[-1], dtype=np.int32)
-    for i in prange(n):
-        k = sub_start[i]
-        for m in range(start[i], start[i + 1]):
-            if classes[m] <= most:
-                sub_index[k] = index[m]
-                k += 1
-    return sub_start, sub_index
-
-
 class NeighbourList:
     """Verlet neighbour list over all particles; call :meth:`refresh` before each use.
 
@@ -282,8 +258,8 @@ class NeighbourList:
                 raise ValueError(f"pair filter gave {keep.shape} flags for {self.index.shape[0]} pairs")
             self.start, self.index, classes = _keep_pairs(self.start, self.index, classes, keep)
         if self.radii:
-            for k, radius in enumerate(self.radii):
-                self._within[radius] = _pairs_of_class(self.start, self.index, classes, k)
+            for k, radius in enumerate(self.radii):     # the pairs within radius + skin, in the full list's order
+                self._within[radius] = _keep_pairs(self.start, self.index, classes, classes <= k)[:2]
         self.reference = pos.copy()
         self.builds += 1
 
