@@ -28,14 +28,20 @@ def asymmetry(indptr, indices, values):
     return worst / max(np.abs(values).max(), 1e-300) if len(values) else 0.0
 
 
-def main():
-    case = load_case(sys.argv[1], [*sys.argv[3:], "numerics.pressure.method=jacobi_cg"])
+def advance(case_file, steps, overrides):
+    """The case's simulation after ``steps`` steps (at least one), and the last step's dt (s)."""
+    case = load_case(case_file, overrides)
     sim = Simulation(case, build_scene(case))
     dt = 0.0
-    for _ in range(max(1, int(sys.argv[2]))):
+    for _ in range(max(1, steps)):
         sim.begin_step()
         dt = sim.dt_towards(case.numerics.end_time)
         sim.step(dt)
+    return case, sim, dt
+
+
+def main():
+    case, sim, dt = advance(sys.argv[1], int(sys.argv[2]), [*sys.argv[3:], "numerics.pressure.method=jacobi_cg"])
     rows, indptr, indices, values, diag, rhs, guess = sim.pressure_system(dt)
     solver = case.numerics.pressure
     print(f"t = {sim.t:.4g} s, {len(diag)} unknowns, asymmetry {asymmetry(indptr, indices, values):.2e}")

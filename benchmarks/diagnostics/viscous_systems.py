@@ -15,23 +15,15 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))
 
+from benchmarks.diagnostics.ppe_systems import advance  # noqa: E402
 from engine.kernels.deflation import solve_deflated_cg  # noqa: E402
 from engine.kernels.sparse import solve_cg_columns  # noqa: E402
 from engine.particles import FLUID  # noqa: E402
-from engine.scene import build_scene  # noqa: E402
-from engine.simulate import Simulation  # noqa: E402
-from engine.spec import load_case  # noqa: E402
 from engine.terms.viscosity import assemble_viscous_system  # noqa: E402
 
 
 def main():
-    case = load_case(sys.argv[1], sys.argv[3:])
-    sim = Simulation(case, build_scene(case))
-    dt = 0.0
-    for _ in range(max(1, int(sys.argv[2]))):
-        sim.begin_step()
-        dt = sim.dt_towards(case.numerics.end_time)
-        sim.step(dt)
+    case, sim, dt = advance(sys.argv[1], int(sys.argv[2]), sys.argv[3:])
     p, nl = sim.particles, sim.neighbours
     forcing = np.ascontiguousarray(np.broadcast_to(sim.body, p.position.shape))
     rows, indptr, indices, values, diag, rhs = assemble_viscous_system(
