@@ -8,6 +8,8 @@ minimum-image convention; their length must hold at least three cells (the spec 
 import numpy as np
 from numba import njit, prange
 
+from engine.kernels.sparse import prefix_sum
+
 
 @njit(cache=True, inline="always")
 def _wrapped(dx, length):
@@ -153,9 +155,7 @@ def _keep_pairs(start, index, classes, keep):
             if keep[m]:
                 c += 1
         counts[i] = c
-    kept_start = np.zeros(n + 1, dtype=np.int64)
-    for i in range(n):
-        kept_start[i + 1] = kept_start[i] + counts[i]
+    kept_start = prefix_sum(counts)
     kept_index = np.empty(kept_start[n], dtype=index.dtype)
     kept_classes = np.empty(kept_start[n], dtype=classes.dtype)
     for i in prange(n):

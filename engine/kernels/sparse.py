@@ -225,6 +225,18 @@ def solve_cg_columns(indptr, indices, values, diag, b, x, tolerance, max_iterati
     return iterations, residual
 
 
+@njit(cache=True)
+def padded_rows(rows, start):
+    """Storage for a one-pass assembly over the neighbour list (``start``) of the particles ``rows``: row r may fill
+    ``room[r + 1] - room[r]`` entries from ``room[r]`` of (indices, values), as many as its particle has pairs."""
+    room = np.empty(rows.shape[0] + 1, dtype=np.int64)
+    room[0] = 0
+    for row in range(rows.shape[0]):
+        i = rows[row]
+        room[row + 1] = room[row] + start[i + 1] - start[i]
+    return room, np.empty(room[-1], dtype=np.int32), np.empty(room[-1])
+
+
 @njit(cache=True, parallel=True)
 def compact_rows(room, counts, padded_indices, padded_values):
     """CSR (indptr, int32 indices, values) from rows filled in padded storage: row r's ``counts[r]`` entries start

@@ -18,7 +18,7 @@ import numpy as np
 from numba import njit, prange
 
 from engine.kernels.neighbours import distance_squared
-from engine.kernels.sparse import compact_rows
+from engine.kernels.sparse import compact_rows, padded_rows
 from engine.kernels.weight import weight
 
 
@@ -45,13 +45,7 @@ def assemble_pressure_system(pos, period, start, index, unknown, count, in_equat
     for i in range(unknown.shape[0]):
         if unknown[i] >= 0:
             rows[unknown[i]] = i
-    room = np.empty(count + 1, dtype=np.int64)
-    room[0] = 0
-    for row in range(count):
-        i = rows[row]
-        room[row + 1] = room[row] + start[i + 1] - start[i]
-    padded_indices = np.empty(room[-1], dtype=np.int32)
-    padded_values = np.empty(room[-1])
+    room, padded_indices, padded_values = padded_rows(rows, start)
     counts = np.empty(count, dtype=np.int64)
     diag = np.empty(count)
     rhs = np.empty(count)

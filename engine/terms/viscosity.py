@@ -15,7 +15,7 @@ import numpy as np
 from numba import njit, prange
 
 from engine.kernels.neighbours import distance_squared
-from engine.kernels.sparse import compact_rows
+from engine.kernels.sparse import compact_rows, padded_rows
 from engine.kernels.weight import weight
 from engine.terms.walls import mirror_factor
 
@@ -41,13 +41,7 @@ def assemble_viscous_system(pos, vel, period, start, index, kind, fluid_kind, de
     for i in range(n):
         if unknown[i] >= 0:
             rows[unknown[i]] = i
-    room = np.empty(count + 1, dtype=np.int64)
-    room[0] = 0
-    for row in range(count):
-        i = rows[row]
-        room[row + 1] = room[row] + start[i + 1] - start[i]
-    padded_indices = np.empty(room[-1], dtype=np.int32)
-    padded_values = np.empty(room[-1])
+    room, padded_indices, padded_values = padded_rows(rows, start)
     counts = np.empty(count, dtype=np.int64)
     diag = np.empty(count)
     rhs = np.empty((dim, count))
