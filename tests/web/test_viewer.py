@@ -79,7 +79,7 @@ def show_dam_break(browser, service, dam_break):
 
 def test_the_page_loads_shows_the_job_and_the_canvas_is_not_blank(browser, service, dam_break):
     # twice: a browser whose camera reached the server before its view was made used to be left looking at the
-    # scene from viser's default camera, where the run covers 0.24 % of the canvas (a later page, not the first)
+    # scene from viser's default camera, where the run is a speck below the threshold (a later page, not the first)
     for _ in range(2):
         page = show_dam_break(browser, service, dam_break)
         try:
