@@ -149,6 +149,13 @@ class SurfaceForces:
                                   sim.in_equation, self.re_normal)
         kappa = surface_curvature(p.position, neighbours.period, neighbours.start, neighbours.index, surface, normals,
                                   self.curvature_radius, (d - 1) / self.l0)
+        if self.adhesion_tension is not None:
+            # at the contact line the fit is one-sided and turns with the wall: the interface's own curvature
+            # there is that of the surface beside it
+            face_dry = self.contact_faces(sim, neighbours)[2]
+            edge = contact_line_edge(p.position, neighbours.period, *neighbours.within(EDGE_REACH * self.l0),
+                                     sim.is_fluid, face_dry.any(axis=1), self.l0)
+            kappa[edge] = np.nan
         kappa = fill_unfitted(p.position, neighbours.period, neighbours.start, neighbours.index, surface, kappa,
                               self.curvature_radius)
         return self.sigma * kappa / (1.0 + kappa * self.l0 / (2.0 * (d - 1)))

@@ -82,6 +82,39 @@ def test_contact_line_force_pushes_towards_young_from_either_side(start):
     assert outward[30.0] > 0.0 > outward[150.0]
 
 
+def test_the_contact_line_holds_the_pressure_of_the_surface_beside_it():
+    """The surface pressure at a contact-line particle is sigma kappa with the curvature of the surface beside it:
+    its own fit is one-sided and turns with the wall (engine/terms/surface_forces.py, held_pressure). The half
+    disc's corner particles would otherwise hold several times the drop's pressure."""
+    from engine.terms.contact_line import EDGE_REACH, contact_line_edge
+    drop = load_case(CASES / "sessile_drop_2d.yaml", ["liquid.viscosity=0.05", "drop_radius=1e-3", "numerics.l0=1e-4",
+                                                      "plate_width=1e-2", *energies_for(30.0)])
+    sim = Simulation(drop, build_scene(drop))
+    for _ in range(3):
+        sim.begin_step()
+        sim.step(1e-6)
+    forces, nl, p = sim.surface_forces, sim.neighbours, sim.particles
+    edge = contact_line_edge(p.position, nl.period, *nl.within(EDGE_REACH * sim.l0), sim.is_fluid,
+                             forces.contact_faces(sim, nl)[2].any(axis=1), sim.l0) & sim.surface
+    assert edge.sum() >= 2
+    beside = sim.surface & sim.is_fluid & ~edge
+    for i in np.where(edge)[0]:
+        near = beside & (np.linalg.norm(p.position - p.position[i], axis=1) < forces.curvature_radius)
+        assert near.any()
+        assert sim.held[near].min() - 1e-9 <= sim.held[i] <= sim.held[near].max() + 1e-9
+
+
+def test_a_spreading_drop_keeps_its_contact_line_particles(run_case):
+    """A Young 30 deg drop spreading from the half disc, at an output interval that shifts its steps: before the
+    contact line held the surface's pressure, the corner particles' own curvature flung liquid off the contact
+    line and the run stopped at 0.113 s with particles leaving the domain."""
+    process, summary, _ = run_case(CASES / "sessile_drop_2d.yaml", "liquid.viscosity=0.05", "liquid.density=1000",
+                                   "drop_radius=1e-3", "numerics.l0=1e-4", "plate_width=1e-2",
+                                   "numerics.end_time=0.15", "numerics.output_interval=0.025", *energies_for(30.0))
+    assert process.returncode == 0, process.stderr
+    assert summary["metrics"]["spurious_speed_m_s"] < 0.01
+
+
 def test_paper_model_replaces_the_liquid_potential():
     drop = load_case(CASES / "sessile_drop_2d.yaml", ["wettability.model=paper"])
     sim = Simulation(drop, build_scene(drop))
