@@ -153,9 +153,11 @@ def test_oscillation_period_2d_within_10_percent(droplet_2d):
     assert abs(m["oscillation_period_s"] - m["oscillation_period_analytic_s"]) <= 0.10 * m["oscillation_period_analytic_s"]
 
 
-# figures of the angles that miss the bar with the default surface pressure (measured 32.2, 62.7 and 90.6 deg at
-# 30, 60 and 90 deg; the pair potential gave 40.5, 76.6, 97.0, 121.8 deg and a failed run at 150 deg)
-SESSILE_MEASURED = {120.0: "123.8 deg (120.4 deg from the height)", 150.0: "130.4 deg"}
+# figures of the angles that miss the bar with the default surface pressure (measured 32.1, 62.6 and 90.5 deg at
+# 30, 60 and 90 deg; the pair potential gave 40.5, 76.6, 97.0, 121.8 deg and a failed run at 150 deg). At 120 and
+# 150 deg the figure depends on the run: 124.0 / 115.7 / 117.3 and 153.1 / 145.1 / 147.7 deg at output intervals
+# 0.02 / 0.025 / 0.04 s (docs/wettability.md)
+SESSILE_MEASURED = {120.0: "124.0 deg (120.6 deg from the height)", 150.0: "153.1 deg (144.3 deg from the height)"}
 
 
 @pytest.mark.parametrize("angle", [30.0, 60.0, 90.0, 120.0, 150.0], ids=lambda a: f"young{a:g}")

@@ -21,11 +21,13 @@ def _sessile_3d(run_case, *overrides):
     return m["contact_angle_deg"], m["young_angle_deg"]
 
 
-def test_sessile_drop_3d_angle_within_5_degrees(run_case):
-    """The issue's one 3D angle: Young 60 deg (gamma^s = gamma^sl + gamma^l / 2) on the shipped 3D drop, which
-    spreads to it from the hemisphere (measured 60.6 deg). The case as shipped, at Young 90 deg, misses the bar
-    (79.5 deg: `droplab run cases/sessile_drop_3d.yaml --json`; 84.2 at Young 120; docs/wettability.md); it is
-    not run here, to keep the suite within its time."""
-    angle, young = _sessile_3d(run_case, "solid.surface_energy=0.0154", "plate_width=3.6e-3")
-    assert young == pytest.approx(60.0, abs=0.01)
+@pytest.mark.parametrize("young", [60.0, 90.0], ids=["young60", "young90_shipped"])
+def test_sessile_drop_3d_angle_within_5_degrees(young, run_case):
+    """The issue's one 3D angle, at two: Young 60 deg (gamma^s = gamma^sl + gamma^l / 2; measured 60.7 deg), to which
+    the shipped drop spreads from the hemisphere, and the case as shipped at Young 90 deg (89.0 deg; 79.5 before the
+    contact line held the surface's pressure). Young 120 deg still misses (96.7 deg: `droplab run
+    cases/sessile_drop_3d.yaml --json --set solid.surface_energy=0.0046`; docs/wettability.md)."""
+    overrides = ("solid.surface_energy=0.0154", "plate_width=3.6e-3") if young == 60.0 else ()
+    angle, measured_young = _sessile_3d(run_case, *overrides)
+    assert measured_young == pytest.approx(young, abs=0.01)
     assert abs(angle - young) <= 5.0
