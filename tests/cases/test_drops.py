@@ -177,9 +177,10 @@ def test_sessile_drop_2d_angle_within_3_degrees_of_young(angle, run_case, reques
 
 def test_table_2_materials_give_26_degrees(run_case):
     """The shipped Table 2 case (SCR780 on PTFE, R = 10 l0) spreads from the half disc for 12 s and settles at
-    Young's 26.1 deg within 3 deg, from the energies alone, at the case's own time step (measured 27.9 deg with
-    two threads and 27.86 with one). Not at a longer step: at capillary factor c1 = 1 the same drop gave 27.4 deg
-    with two threads and failed at 0.64 s with one (a particle leaving the domain; docs/wettability.md)."""
+    Young's 26.1 deg within 3 deg, from the energies alone, at the case's own time step (measured 28.1 deg with
+    two threads; 27.9 and 27.86 with two and one before the contact line held the surface's pressure). Not at a
+    longer step: on that earlier build, at capillary factor c1 = 1 the same drop gave 27.4 deg with two threads
+    and failed at 0.64 s with one (a particle leaving the domain; docs/wettability.md)."""
     process, summary, _ = run_case(CASES / "sessile_drop_2d.yaml")
     assert process.returncode == 0, process.stderr
     metrics = summary["metrics"]
