@@ -142,7 +142,8 @@ class SurfaceForces:
     def held_pressure(self, sim, neighbours):
         """The pressure (Pa) that the free-surface liquid particles hold in the PPE: sigma kappa (Young-Laplace),
         kappa taken at the surface, half a spacing out from the particles' own layer
-        (engine/terms/surface_curvature.py)."""
+        (engine/terms/surface_curvature.py). The contact line's particles take the curvature of the surface beside
+        them, as their own fit is one-sided (docs/wettability.md, "The contact line holds the surface's pressure")."""
         p, d = sim.particles, self.dimension
         surface = sim.surface & sim.is_fluid
         normals = outward_normals(p.position, neighbours.period, *neighbours.within(self.re_normal), surface,
@@ -150,8 +151,7 @@ class SurfaceForces:
         kappa = surface_curvature(p.position, neighbours.period, neighbours.start, neighbours.index, surface, normals,
                                   self.curvature_radius, (d - 1) / self.l0)
         if self.adhesion_tension is not None:
-            # at the contact line the fit is one-sided and turns with the wall: the interface's own curvature
-            # there is that of the surface beside it
+            # at the contact line the fit is one-sided and turns with the wall, reading the corner as curvature
             face_dry = self.contact_faces(sim, neighbours)[2]
             edge = contact_line_edge(p.position, neighbours.period, *neighbours.within(EDGE_REACH * self.l0),
                                      sim.is_fluid, face_dry.any(axis=1), self.l0)
