@@ -5,7 +5,9 @@
 # below the critical volume of this resolution: without injection such a pre-fill hangs, one of 1.75e-8 m^3
 # falls; docs/catheter.md), so that the last part of a drop cycle, growth by injection, necking and detachment,
 # is seen within a few minutes on 2 cores; it stops after the first drop. Closer to the critical volume the
-# start decides: a pre-fill of 1.6e-8 m^3 fell at once in one run and grew for 0.77 s in another.
+# start decides: a pre-fill of 1.6e-8 m^3 fell at once in one run and grew for 0.77 s in another (these
+# brackets were measured before the contact line's particles held the surface's pressure, which moved this
+# case's drop from 1.776e-8 m^3 at 1.913 s to 1.701e-8 m^3 at 1.420 s).
 kind: catheter_injection
 description: Quick 3D preview of the catheter experiment (l0 = 1/6 mm), a drop grown by injection from near its critical size to detachment.
 liquid: scr780

@@ -181,7 +181,8 @@ def surface_curvature(pos, period, start, index, surface, normals, radius, large
 
 @njit(cache=True, parallel=True)
 def fill_unfitted(pos, period, start, index, surface, value, radius):
-    """``value`` where it is a number; at the NaNs (no fit: a tip, or a fragment within reach of a surface) the
+    """``value`` where it is a number; at the NaNs (no fit: a tip, or a fragment within reach of a surface; or, from
+    the caller, a contact-line particle whose own fit is one-sided) the
     (1 - r/radius)^2-weighted mean of the fitted surface neighbours within ``radius``, whatever their normal, so
     that a fragment holds the pressure of the surface it belongs to and is not pushed off it; 0 with none."""
     n = pos.shape[0]

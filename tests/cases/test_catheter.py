@@ -55,7 +55,7 @@ def test_a_drop_clear_of_the_tube_is_reported_once_in_the_file_and_the_metrics(t
 
 @pytest.fixture(scope="module")
 def preview(tmp_path_factory):
-    """One run of the shipped quick preview (3D, about 3,100 steps to its drop, the slowest run of the suite),
+    """One run of the shipped quick preview (3D, about 2,700 steps to its drop, the slowest run of the suite),
     shared by the tests below."""
     from tests.conftest import droplab, summary_of
     out = tmp_path_factory.mktemp("catheter") / "preview.h5"

@@ -23,10 +23,10 @@ def _sessile_3d(run_case, *overrides):
 
 @pytest.mark.parametrize("young", [60.0, 90.0], ids=["young60", "young90_shipped"])
 def test_sessile_drop_3d_angle_within_5_degrees(young, run_case):
-    """The issue's one 3D angle, at two: Young 60 deg (gamma^s = gamma^sl + gamma^l / 2; measured 60.7 deg), to which
-    the shipped drop spreads from the hemisphere, and the case as shipped at Young 90 deg (89.0 deg; 79.5 before the
-    contact line held the surface's pressure). Young 120 deg still misses (96.7 deg: `droplab run
-    cases/sessile_drop_3d.yaml --json --set solid.surface_energy=0.0046`; docs/wettability.md)."""
+    """The issue asks for one 3D angle; two are checked: Young 60 deg (gamma^s = gamma^sl + gamma^l / 2; measured
+    60.7 deg), to which the shipped drop spreads from the hemisphere, and the case as shipped at Young 90 deg
+    (89.0 deg; 79.5 before the contact line held the surface's pressure). Young 120 deg still misses (96.7 deg:
+    `droplab run cases/sessile_drop_3d.yaml --json --set solid.surface_energy=0.0046`; docs/wettability.md)."""
     overrides = ("solid.surface_energy=0.0154", "plate_width=3.6e-3") if young == 60.0 else ()
     angle, measured_young = _sessile_3d(run_case, *overrides)
     assert measured_young == pytest.approx(young, abs=0.01)
