@@ -88,9 +88,7 @@ class SurfaceForces:
         surface = sim.surface & sim.is_fluid
         is_wall = p.kind == WALL
         faces, face_depth, face_dry, reaches = self.contact_faces(sim, neighbours)
-        # kernels of a short reach walk the short list that holds it (the same pairs, in the same order)
-        edge = contact_line_edge(p.position, nl.period, *nl.within(EDGE_REACH * self.l0), sim.is_fluid,
-                                 face_dry.any(axis=1), self.l0)
+        edge = self.contact_line_particles(sim, neighbours, face_dry)
         normals = outward_normals(p.position, nl.period, *nl.within(self.re_normal), surface | edge, sim.in_equation,
                                   self.re_normal)
         kappa = surface_curvature(p.position, nl.period, nl.start, nl.index, surface, normals, self.curvature_radius,
@@ -116,6 +114,16 @@ class SurfaceForces:
         spread = min(SPREAD * self.l0, self.curvature_radius)
         return spread_line_force(p.position, nl.period, *nl.within(spread), force, sim.is_fluid, sim.density, self.l0,
                                  spread)
+
+    def contact_line_particles(self, sim, neighbours, face_dry=None):
+        """The liquid particles at the edge of the wetted wall, those with a dry wall particle within EDGE_REACH l0
+        (engine/terms/contact_line.py); ``face_dry`` from :meth:`contact_faces`, found here when not given."""
+        if face_dry is None:
+            face_dry = self.contact_faces(sim, neighbours)[2]
+        # kernels of a short reach walk the short list that holds it (the same pairs, in the same order)
+        return contact_line_edge(sim.particles.position, neighbours.period,
+                                 *neighbours.within(EDGE_REACH * self.l0), sim.is_fluid, face_dry.any(axis=1),
+                                 self.l0)
 
     def contact_faces(self, sim, neighbours):
         """The wall surfaces a contact line can run on: each wall particle's own (its no-slip normal and depth),
@@ -152,10 +160,7 @@ class SurfaceForces:
                                   self.curvature_radius, (d - 1) / self.l0)
         if self.adhesion_tension is not None:
             # at the contact line the fit is one-sided and turns with the wall, reading the corner as curvature
-            face_dry = self.contact_faces(sim, neighbours)[2]
-            edge = contact_line_edge(p.position, neighbours.period, *neighbours.within(EDGE_REACH * self.l0),
-                                     sim.is_fluid, face_dry.any(axis=1), self.l0)
-            kappa[edge] = np.nan
+            kappa[self.contact_line_particles(sim, neighbours)] = np.nan
         kappa = fill_unfitted(p.position, neighbours.period, neighbours.start, neighbours.index, surface, kappa,
                               self.curvature_radius)
         return self.sigma * kappa / (1.0 + kappa * self.l0 / (2.0 * (d - 1)))

@@ -86,7 +86,6 @@ def test_the_contact_line_holds_the_pressure_of_the_surface_beside_it():
     """The surface pressure at a contact-line particle is sigma kappa with the curvature of the surface beside it:
     its own fit is one-sided and turns with the wall (engine/terms/surface_forces.py, held_pressure). The half
     disc's corner particles would otherwise hold several times the drop's pressure."""
-    from engine.terms.contact_line import EDGE_REACH, contact_line_edge
     drop = load_case(CASES / "sessile_drop_2d.yaml", ["liquid.viscosity=0.05", "drop_radius=1e-3", "numerics.l0=1e-4",
                                                       "plate_width=1e-2", *energies_for(30.0)])
     sim = Simulation(drop, build_scene(drop))
@@ -94,8 +93,7 @@ def test_the_contact_line_holds_the_pressure_of_the_surface_beside_it():
         sim.begin_step()
         sim.step(1e-6)
     forces, nl, p = sim.surface_forces, sim.neighbours, sim.particles
-    edge = contact_line_edge(p.position, nl.period, *nl.within(EDGE_REACH * sim.l0), sim.is_fluid,
-                             forces.contact_faces(sim, nl)[2].any(axis=1), sim.l0) & sim.surface
+    edge = forces.contact_line_particles(sim, nl) & sim.surface
     assert edge.sum() >= 2
     beside = sim.surface & sim.is_fluid & ~edge
     for i in np.where(edge)[0]:
