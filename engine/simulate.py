@@ -301,7 +301,7 @@ class Simulation:
         iterations, residual = self._solve_pressure(dt)
         self.timers.lap("pressure")
 
-        pushing = self.in_equation & ~(self.surface & (p.kind == WALL)) if self.walls_one_sided else self.in_equation
+        pushing = self._pushing()
         accel = gradient(p.position, nl.period, *nl.within(self.re_grad), p.pressure, fluid, pushing,
                          self.re_grad, self.n0_grad, numerics.gradient == "corrected",
                          self.surface & self.surface_pressure, self.thin_wall, self.density)
@@ -383,6 +383,13 @@ class Simulation:
         self.timers.lap("viscosity")
         return total
 
+    def _pushing(self):
+        """The particles in the liquid's pressure terms: those in the equation, less the dry walls where walls meet
+        the liquid at a contact line."""
+        if not self.walls_one_sided:
+            return self.in_equation
+        return self.in_equation & ~(self.surface & (self.particles.kind == WALL))
+
     def pressure_system(self, dt):
         """The PPE of the current state: (rows, indptr, indices, values, diag, rhs, warm-start guess)."""
         p, nl, solver = self.particles, self.neighbours, self.numerics.pressure
@@ -392,7 +399,7 @@ class Simulation:
         else:
             weight, gamma = 0.0, solver.density_relaxation
         rows, indptr, indices, values, diag, rhs = assemble_pressure_system(
-            p.position, nl.period, *nl.within(max(self.re_lap, self.re_n)), unknown, count, self.in_equation,
+            p.position, nl.period, *nl.within(max(self.re_lap, self.re_n)), unknown, count, self._pushing(),
             self.density, self.re_lap, self.laplacian_coefficient, solver.compressibility / dt ** 2, p.velocity,
             self.re_n, weight, self._source_density(), self.n0, gamma, dt, self.held)
         return rows, indptr, indices, values, diag, rhs, gather_guess(rows, p.pressure)

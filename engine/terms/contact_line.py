@@ -44,6 +44,12 @@ EDGE_REACH = 1.5      # ... and has a dry wall particle within this many l0
 SPREAD = 2.1          # a site's force is shared by the liquid within this many l0 of it
 FRONT = 0.5           # a site lies in front of its wall's surface: less than this many l0 behind it
 SAME_FACE = 0.9       # ... and a dry wall particle beside it has a normal this close to that surface's (cosine)
+# on a plate (no edge of the solid in the scene)
+BESIDE = 1.1          # a dry wall particle with a wet one of its surface this many l0 beside it is the wet wall's edge
+CLAIM_REACH = 2.0     # ... and the liquid particle nearest to it, within this many l0, is a site of the contact line
+CAP_REACH = 6.0       # a site's angle is fitted through the surface particles within this many l0 of it
+CAP_LIFT = 1.5        # ... and more than this many l0 above its wall's surface (as the cap probe fits the cap)
+GAUSS_NEWTON = 6      # iterations of the fit of the circle's centre
 
 
 @njit(cache=True)
@@ -199,6 +205,166 @@ def contact_line_forces(pos, period, start, index, surface, edge, is_wall, faces
         force[i, 2] = magnitude * ez / e
         cosine[i] = c
     return force, cosine
+
+
+@njit(cache=True)
+def _cap_circle(pos, period, i, surface_index, normals, kappa, wx, wy, wz, height, l0, dim):
+    """The contact angle at site i from the circle (sphere) through the surface particles within CAP_REACH l0 of
+    it and more than CAP_LIFT l0 above its wall's surface (``surface_index``: the free-surface liquid particles off
+    the contact line), with the radius of their mean fitted curvature ``kappa`` (1/m) and the centre fitted to
+    them, taken out to the surface half a spacing outside the particles and met with the wall's surface plane
+    (``height``: the site's height above it, m; (wx, wy, wz) its normal): the cap probe's measurement
+    (engine/observe/drops.py) made near the site. Returns (cos theta, the unit direction out from the liquid
+    along the wall, True), or False in the last place where fewer than dim + 1 points lie there."""
+    nx, ny, nz = normals[i, 0], normals[i, 1], normals[i, 2]
+    chosen = np.zeros(len(surface_index), dtype=np.bool_)
+    for k in range(len(surface_index)):
+        j = surface_index[k]
+        if np.isnan(kappa[j]) or normals[j, 0] * nx + normals[j, 1] * ny + normals[j, 2] * nz < 0.0:
+            continue
+        ox, oy, oz, r = pair_offset(pos, i, j, period)
+        chosen[k] = r < CAP_REACH * l0 and height + ox * wx + oy * wy + oz * wz > CAP_LIFT * l0
+    points = int(chosen.sum())
+    if points < dim + 1:
+        return 0.0, 0.0, 0.0, 0.0, False
+    # offsets from the site (units of l0) and outward normals of the chosen points
+    px, py, pz = np.zeros(points), np.zeros(points), np.zeros(points)
+    qx, qy, qz = np.zeros(points), np.zeros(points), np.zeros(points)
+    curvature = 0.0
+    k = 0
+    for index_k in range(len(surface_index)):
+        if not chosen[index_k]:
+            continue
+        j = surface_index[index_k]
+        ox, oy, oz, _ = pair_offset(pos, i, j, period)
+        px[k], py[k], pz[k] = ox / l0, oy / l0, oz / l0
+        qx[k], qy[k], qz[k] = normals[j, 0], normals[j, 1], normals[j, 2]
+        curvature += kappa[j] * l0 / (dim - 1)
+        k += 1
+    curvature /= points
+    if abs(curvature) < 1e-4:
+        curvature = 1e-4 if curvature >= 0.0 else -1e-4
+    rho = 1.0 / curvature           # signed: > 0 where the surface is convex, the centre inside the liquid
+    radius = abs(rho)
+    cx = cy = cz = 0.0
+    for k in range(points):         # each point's centre along its normal
+        cx += px[k] - rho * qx[k]
+        cy += py[k] - rho * qy[k]
+        cz += pz[k] - rho * qz[k]
+    cx, cy, cz = cx / points, cy / points, cz / points
+    for _ in range(GAUSS_NEWTON):   # least squares of |p - c| - radius over the centre
+        a = np.zeros((3, 3))
+        b = np.zeros(3)
+        for k in range(points):
+            dx, dy, dz = px[k] - cx, py[k] - cy, pz[k] - cz
+            d = math.sqrt(dx * dx + dy * dy + dz * dz)
+            if d == 0.0:
+                continue
+            g = (-dx / d, -dy / d, -dz / d)
+            res = d - radius
+            for p in range(dim):
+                b[p] -= g[p] * res
+                for q in range(dim):
+                    a[p, q] += g[p] * g[q]
+        if not _solve_in_place(a, b, dim):
+            return 0.0, 0.0, 0.0, 0.0, False
+        cx += b[0]
+        cy += b[1]
+        if dim == 3:
+            cz += b[2]
+    convex = rho > 0.0
+    outer = radius + 0.5 if convex else radius - 0.5
+    centre_height = height / l0 + cx * wx + cy * wy + cz * wz
+    if outer <= 0.0 or abs(centre_height) >= outer:
+        return 0.0, 0.0, 0.0, 0.0, False
+    c = -centre_height / outer if convex else centre_height / outer
+    # out from the liquid along the wall: from the centre's foot towards the site on a convex cap
+    ex, ey, ez = -cx, -cy, -cz
+    if not convex:
+        ex, ey, ez = cx, cy, cz
+    along = ex * wx + ey * wy + ez * wz
+    ex, ey, ez = ex - along * wx, ey - along * wy, ez - along * wz
+    e = math.sqrt(ex * ex + ey * ey + ez * ez)
+    if e < 1e-6:
+        return 0.0, 0.0, 0.0, 0.0, False
+    return c, ex / e, ey / e, ez / e, True
+
+
+@njit(cache=True, parallel=True)
+def claimed_contact_line_forces(pos, period, claim_wall, claim_face, claims, faces, face_depth, surface_index, normals,
+                                kappa, l0, sigma, adhesion_tension):
+    """Force per unit length of contact line (N/m, along the wall, out from the liquid) at the sites of a plate
+    (:func:`contact_line_claims`), times each site's claims, zero elsewhere, and the cosine of the angle measured
+    there by :func:`_cap_circle` (NaN where it is not a site or the fit fails)."""
+    n, dim = pos.shape
+    force = np.zeros((n, 3))
+    cosine = np.full(n, np.nan)
+    for i in prange(n):
+        j, f = claim_wall[i], claim_face[i]
+        if j < 0:
+            continue
+        wx, wy, wz = faces[j, f, 0], faces[j, f, 1], faces[j, f, 2]
+        ox, oy, oz, _ = pair_offset(pos, i, j, period)      # from i to the wall particle
+        height = -(ox * wx + oy * wy + oz * wz) - face_depth[j, f]
+        c, ex, ey, ez, fitted = _cap_circle(pos, period, i, surface_index, normals, kappa, wx, wy, wz, height, l0,
+                                            dim)
+        if not fitted:
+            continue
+        magnitude = (adhesion_tension - sigma * c) * claims[i]
+        force[i, 0], force[i, 1], force[i, 2] = magnitude * ex, magnitude * ey, magnitude * ez
+        cosine[i] = c
+    return force, cosine
+
+
+@njit(cache=True)
+def contact_line_claims(pos, period, start, index, is_fluid, is_wall, faces, face_depth, face_dry, l0):
+    """The sites of a contact line on a plate: each dry wall particle with a wet one of its surface within BESIDE l0
+    (the edge of the wetted wall) is claimed by the liquid particle nearest to its point on the wall's surface, in
+    front of it and within CLAIM_REACH l0. One site per piece of the line, whatever the angle: under an overhang
+    the liquid at the line stands higher than the first layer. Returns, per particle, the wall particle and face
+    of its claim (-1: none) and its number of claims (the pieces of line it stands for). Serial: claims add up."""
+    n = pos.shape[0]
+    claim_wall = np.full(n, -1, dtype=np.int64)
+    claim_face = np.zeros(n, dtype=np.int64)
+    claims = np.zeros(n)
+    for j in range(n):
+        if not is_wall[j]:
+            continue
+        for f in range(2):
+            nx, ny, nz = faces[j, f, 0], faces[j, f, 1], faces[j, f, 2]
+            if not face_dry[j, f] or (nx == 0.0 and ny == 0.0 and nz == 0.0):
+                continue
+            boundary = False
+            for m in range(start[j], start[j + 1]):
+                k = index[m]
+                if not is_wall[k]:
+                    continue
+                ox, oy, oz, r = pair_offset(pos, j, k, period)
+                if r > BESIDE * l0:
+                    continue
+                for g in range(2):      # a wet face of k in the plane of j's face
+                    if not face_dry[k, g] and faces[k, g, 0] * nx + faces[k, g, 1] * ny + faces[k, g, 2] * nz > \
+                            SAME_FACE and abs(ox * nx + oy * ny + oz * nz + face_depth[k, g] - face_depth[j, f]) < \
+                            0.25 * l0:
+                        boundary = True
+            if not boundary:
+                continue
+            best, best_r = -1, CLAIM_REACH * l0
+            for m in range(start[j], start[j + 1]):
+                i = index[m]
+                if not is_fluid[i]:
+                    continue
+                ox, oy, oz, r = pair_offset(pos, j, i, period)     # from the wall particle to i
+                if ox * nx + oy * ny + oz * nz - face_depth[j, f] <= -FRONT * l0:
+                    continue
+                qx, qy, qz = ox - nx * face_depth[j, f], oy - ny * face_depth[j, f], oz - nz * face_depth[j, f]
+                q = math.sqrt(qx * qx + qy * qy + qz * qz)
+                if q < best_r:
+                    best, best_r = i, q
+            if best >= 0:
+                claim_wall[best], claim_face[best] = j, f
+                claims[best] += 1.0
+    return claim_wall, claim_face, claims
 
 
 @njit(cache=True, parallel=True)

@@ -12,8 +12,9 @@ import numpy as np
 
 from engine.particles import FLUID, INFLOW, WALL
 from engine.spec.cases import wall_layers
-from engine.terms.contact_line import (EDGE_REACH, SPREAD, contact_line_edge, contact_line_forces, dry_faces,
-                                      spread_line_force, without_site_nearby)
+from engine.terms.contact_line import (EDGE_REACH, SPREAD, claimed_contact_line_forces, contact_line_claims,
+                                      contact_line_edge, contact_line_forces, dry_faces, spread_line_force,
+                                      without_site_nearby)
 from engine.terms.interfacial_tension import potential_acceleration
 from engine.terms.surface_curvature import fill_unfitted, outward_normals, surface_curvature
 from engine.terms.wettability import flat_surface_sums, option_codes, paper_acceleration, pair_coefficients
@@ -83,11 +84,46 @@ class SurfaceForces:
 
     def contact_line_acceleration(self, sim, neighbours):
         """The unbalanced Young force on the contact line, shared out over the liquid at it
-        (engine/terms/contact_line.py); the sites and their angles are kept in ``contact_cosine``."""
+        (engine/terms/contact_line.py); the sites and their angles are kept in ``contact_cosine``. On a plate the
+        sites are the liquid nearest to the edge of the wetted wall and the angle is the cap's near them
+        (:meth:`_plate_line_force`); at a tube, whose tip is an edge of the solid, the edge particles within reach
+        of a dry wall of their own surface and the angle of the surface beside them (:meth:`_tube_line_force`)."""
+        contact = self.contact_faces(sim, neighbours)
+        if sim.scene.tube is None:
+            force = self._plate_line_force(sim, neighbours, contact)
+        else:
+            force = self._tube_line_force(sim, neighbours, contact)
+        p, nl = sim.particles, neighbours
+        spread = min(SPREAD * self.l0, self.curvature_radius)
+        return spread_line_force(p.position, nl.period, *nl.within(spread), force, sim.is_fluid, sim.density, self.l0,
+                                 spread)
+
+    def _plate_line_force(self, sim, neighbours, contact):
+        """Line force (N/m) at the sites claimed by the edge of the wetted plate, from the angle of the cap's circle
+        near each (docs/wettability.md, "One site per contact line")."""
+        p, nl = sim.particles, neighbours
+        faces, face_depth, face_dry, _ = contact
+        surface = sim.surface & sim.is_fluid
+        claim_wall, claim_face, claims = contact_line_claims(p.position, nl.period, nl.start, nl.index, sim.is_fluid,
+                                                             p.kind == WALL, faces, face_depth, face_dry, self.l0)
+        normals = outward_normals(p.position, nl.period, *nl.within(self.re_normal), surface | (claim_wall >= 0),
+                                  sim.in_equation, self.re_normal)
+        kappa = surface_curvature(p.position, nl.period, nl.start, nl.index, surface, normals, self.curvature_radius,
+                                  (self.dimension - 1) / self.l0)
+        # the circle passes through the surface whose curvature is its own, not the contact line's (held_pressure)
+        off_line = surface & ~self.contact_line_particles(sim, neighbours, face_dry)
+        force, self.contact_cosine = claimed_contact_line_forces(p.position, nl.period, claim_wall, claim_face, claims,
+                                                                 faces, face_depth, np.flatnonzero(off_line), normals,
+                                                                 kappa, self.l0, self.sigma, self.adhesion_tension)
+        return force
+
+    def _tube_line_force(self, sim, neighbours, contact):
+        """Line force (N/m) at the edge particles of a tube's wetted walls (a dry wall particle of their own surface
+        within EDGE_REACH l0), from the plane of the surface beside each."""
         p, nl = sim.particles, neighbours
         surface = sim.surface & sim.is_fluid
         is_wall = p.kind == WALL
-        faces, face_depth, face_dry, reaches = self.contact_faces(sim, neighbours)
+        faces, face_depth, face_dry, reaches = contact
         edge = self.contact_line_particles(sim, neighbours, face_dry)
         normals = outward_normals(p.position, nl.period, *nl.within(self.re_normal), surface | edge, sim.in_equation,
                                   self.re_normal)
@@ -111,9 +147,7 @@ class SurfaceForces:
             rescued = np.isfinite(cosine)
             force[rescued] = extra[rescued]
             self.contact_cosine[rescued] = cosine[rescued]
-        spread = min(SPREAD * self.l0, self.curvature_radius)
-        return spread_line_force(p.position, nl.period, *nl.within(spread), force, sim.is_fluid, sim.density, self.l0,
-                                 spread)
+        return force
 
     def contact_line_particles(self, sim, neighbours, face_dry=None):
         """The liquid particles at the edge of the wetted wall, those with a dry wall particle within EDGE_REACH l0

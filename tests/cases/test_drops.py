@@ -10,6 +10,7 @@ import math
 import numpy as np
 import pytest
 
+from engine.particles import WALL
 from engine.scene import build_scene
 from engine.simulate import Simulation
 from engine.spec import load_case
@@ -82,6 +83,30 @@ def test_contact_line_force_pushes_towards_young_from_either_side(start):
     assert outward[30.0] > 0.0 > outward[150.0]
 
 
+@pytest.mark.parametrize("start", [60.0, 120.0, 150.0])
+def test_each_contact_line_has_one_site(start):
+    """A cap started at 60, 120 or 150 deg has one contact-line site at each edge, the liquid particle nearest to
+    the edge of the wetted plate (engine/terms/contact_line.py, contact_line_claims), also under the overhang; the
+    sites of the earlier edge test came two to a line here (docs/wettability.md, "One site per contact line")."""
+    drop = load_case(CASES / "sessile_drop_2d.yaml", ["liquid.viscosity=0.05", "drop_radius=1e-3", "numerics.l0=1e-4",
+                                                      "plate_width=1e-2", f"initial_angle={start}",
+                                                      *energies_for(90.0)])
+    sim = Simulation(drop, build_scene(drop))
+    for _ in range(2):      # the first step finds the dry wall, the second measures the contact line
+        sim.begin_step()
+        sim.step(1e-6)
+    sites = np.flatnonzero(~np.isnan(sim.surface_forces.contact_cosine))
+    x = sim.particles.position[sites, 0]
+    assert (x > 0).sum() == 1 and (x < 0).sum() == 1
+    dry = sim.surface & (sim.particles.kind == WALL)
+    for i in sites:     # the site is the liquid nearest to the first dry wall particle beyond it
+        wall = np.flatnonzero(dry & (np.sign(sim.particles.position[:, 0]) == np.sign(sim.particles.position[i, 0])))
+        first = wall[np.argmin(np.abs(sim.particles.position[wall, 0]))]
+        liquid = np.flatnonzero(sim.is_fluid)
+        distance = np.linalg.norm(sim.particles.position[liquid] - sim.particles.position[first], axis=1)
+        assert liquid[np.argmin(distance)] == i
+
+
 def test_the_contact_line_holds_the_pressure_of_the_surface_beside_it():
     """The surface pressure at a contact-line particle is sigma kappa with the curvature of the surface beside it:
     its own fit is one-sided and turns with the wall (engine/terms/surface_forces.py, held_pressure). The half
@@ -151,20 +176,11 @@ def test_oscillation_period_2d_within_10_percent(droplet_2d):
     assert abs(m["oscillation_period_s"] - m["oscillation_period_analytic_s"]) <= 0.10 * m["oscillation_period_analytic_s"]
 
 
-# figures of the angles that miss the bar with the default surface pressure (measured 32.1, 62.6 and 90.5 deg at
-# 30, 60 and 90 deg; the pair potential gave 40.5, 76.6, 97.0, 121.8 deg and a failed run at 150 deg). At 120 and
-# 150 deg the figure depends on the run: 124.0 / 115.7 / 117.3 and 153.1 / 145.1 / 147.7 deg at output intervals
-# 0.02 / 0.025 / 0.04 s (docs/wettability.md)
-SESSILE_MEASURED = {120.0: "124.0 deg (120.6 deg from the height)", 150.0: "153.1 deg (144.3 deg from the height)"}
-
-
+# measured with the default surface pressure at output intervals 0.02 (these tests) / 0.025 / 0.04 s: 30.2 / 30.2 /
+# 30.5, 59.9 x3, 89.75 x3, 118.25 / 119.4 / 118.1 and 148.4 / 148.7 / 148.7 deg (docs/wettability.md, "One site per
+# contact line")
 @pytest.mark.parametrize("angle", [30.0, 60.0, 90.0, 120.0, 150.0], ids=lambda a: f"young{a:g}")
-def test_sessile_drop_2d_angle_within_3_degrees_of_young(angle, run_case, request):
-    # not strict: these drops are chaotic (a last-bit change in an energy moves the figures), so a pass by
-    # chance must not turn CI red
-    if angle in SESSILE_MEASURED:
-        request.applymarker(pytest.mark.xfail(strict=False, reason=f"measured: {SESSILE_MEASURED[angle]} at Young "
-                                              f"{angle:g} deg (docs/wettability.md)"))
+def test_sessile_drop_2d_angle_within_3_degrees_of_young(angle, run_case):
     process, summary, _ = run_case(CASES / "sessile_drop_2d.yaml", "liquid.viscosity=0.05", "liquid.density=1000",
                                    "drop_radius=1e-3", "numerics.l0=1e-4", "plate_width=1e-2",
                                    "numerics.end_time=0.4",
