@@ -111,8 +111,12 @@ class Simulation:
         # With a surface pressure (negative pressures kept) walls meet the liquid at a contact line: a wall particle
         # there would hold the suction of its own density deficit, and a dry one (on the free surface) its P = 0;
         # both would pull the liquid along the wall. So walls get the one-sided density source of thin walls
-        # (below), and dry wall particles are left out of the liquid's pressure gradient (docs/wettability.md).
+        # (below), and dry wall particles are left out of the liquid's pressure gradient (and in 2D its pressure
+        # equation): a wall the liquid does not touch holds no pressure against it (docs/wettability.md).
         self.walls_one_sided = self.surface_pressure
+        # in 2D, where the contact line has one site per piece of line (engine/terms/contact_line.py), dry walls are
+        # out of the pressure equation too; a 3D plate keeps them in, with its earlier sites (docs/wettability.md)
+        self.dry_walls_outside = self.walls_one_sided and d == 2
         self.inflow = scene.inflow
         self.shifting = Shifting(numerics) if numerics.shifting.method != "none" else None
         tube = scene.tube
@@ -399,7 +403,8 @@ class Simulation:
         else:
             weight, gamma = 0.0, solver.density_relaxation
         rows, indptr, indices, values, diag, rhs = assemble_pressure_system(
-            p.position, nl.period, *nl.within(max(self.re_lap, self.re_n)), unknown, count, self._pushing(),
+            p.position, nl.period, *nl.within(max(self.re_lap, self.re_n)), unknown, count,
+            self._pushing() if self.dry_walls_outside else self.in_equation,
             self.density, self.re_lap, self.laplacian_coefficient, solver.compressibility / dt ** 2, p.velocity,
             self.re_n, weight, self._source_density(), self.n0, gamma, dt, self.held)
         return rows, indptr, indices, values, diag, rhs, gather_guess(rows, p.pressure)

@@ -84,12 +84,14 @@ class SurfaceForces:
 
     def contact_line_acceleration(self, sim, neighbours):
         """The unbalanced Young force on the contact line, shared out over the liquid at it
-        (engine/terms/contact_line.py); the sites and their angles are kept in ``contact_cosine``. On a plate the
+        (engine/terms/contact_line.py); the sites and their angles are kept in ``contact_cosine``. On a 2D plate the
         sites are the liquid nearest to the edge of the wetted wall and the angle is the cap's near them
-        (:meth:`_plate_line_force`); at a tube, whose tip is an edge of the solid, the edge particles within reach
-        of a dry wall of their own surface and the angle of the surface beside them (:meth:`_tube_line_force`)."""
+        (:meth:`_plate_line_force`); at a tube, whose tip is an edge of the solid, and on a 3D plate (where a drop
+        spreading to 60 deg flung liquid off the plate with the 2D sites, docs/wettability.md) the edge particles
+        within reach of a dry wall of their own surface and the angle of the surface beside them
+        (:meth:`_tube_line_force`)."""
         contact = self.contact_faces(sim, neighbours)
-        if sim.scene.tube is None:
+        if sim.scene.tube is None and self.dimension == 2:
             force = self._plate_line_force(sim, neighbours, contact)
         else:
             force = self._tube_line_force(sim, neighbours, contact)
@@ -118,8 +120,8 @@ class SurfaceForces:
         return force
 
     def _tube_line_force(self, sim, neighbours, contact):
-        """Line force (N/m) at the edge particles of a tube's wetted walls (a dry wall particle of their own surface
-        within EDGE_REACH l0), from the plane of the surface beside each."""
+        """Line force (N/m) at the edge particles of a tube's or a 3D plate's wetted walls (a dry wall particle of
+        their own surface within EDGE_REACH l0), from the plane of the surface beside each."""
         p, nl = sim.particles, neighbours
         surface = sim.surface & sim.is_fluid
         is_wall = p.kind == WALL

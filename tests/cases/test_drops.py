@@ -177,8 +177,8 @@ def test_oscillation_period_2d_within_10_percent(droplet_2d):
 
 
 # measured with the default surface pressure at output intervals 0.02 (these tests) / 0.025 / 0.04 s: 30.2 / 30.2 /
-# 30.5, 59.9 x3, 89.75 x3, 118.25 / 119.4 / 118.1 and 148.4 / 148.7 / 148.7 deg (docs/wettability.md, "One site per
-# contact line")
+# 30.6, 118.25 / 119.3 / 117.6 and 148.4 / 148.7 / 148.7 deg; 59.9 and 89.75 deg at 0.02 s (docs/wettability.md, "One
+# site per contact line")
 @pytest.mark.parametrize("angle", [30.0, 60.0, 90.0, 120.0, 150.0], ids=lambda a: f"young{a:g}")
 def test_sessile_drop_2d_angle_within_3_degrees_of_young(angle, run_case):
     process, summary, _ = run_case(CASES / "sessile_drop_2d.yaml", "liquid.viscosity=0.05", "liquid.density=1000",
