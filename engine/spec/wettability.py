@@ -43,6 +43,13 @@ class Wettability(BaseModel):
     contact_angle: Optional[float] = quantity(None, unit="deg", description="Prescribed contact angle, for the "
                                               "contact_angle model only", ge=0.0, le=180.0)
     paper: PaperOptions = Field(default_factory=PaperOptions, description="Options of the paper model.")
+    contact_line_sites: Literal["edge_particles", "one_per_line"] = Field(
+        "edge_particles", description="Where the surface pressure's contact-line force acts on a 2D plate: "
+        "edge_particles, the liquid within 1.5 l0 of a dry wall particle, its angle from the plane of the surface "
+        "beside it (the default); one_per_line, the liquid nearest to the edge of the wetted wall, its angle from "
+        "the cap's circle near it, with dry walls out of the pressure equation (the benchmark drop's five Young "
+        "angles within 3 deg, but the Table 2 drop stops at 34.6 deg; docs/wettability.md). Tubes and 3D plates "
+        "always use edge_particles.")
 
     @model_validator(mode="after")
     def _angle_only_where_used(self):

@@ -15,15 +15,17 @@ balance at the contact line: what the sessile-drop tests check with it is that t
 not that Young's law emerges from a molecular-like balance as with the pair potential (docs/wettability.md).
 With the ``contact_angle`` wettability model the adhesion tension is sigma cos(theta_input) instead.
 
-- Sites on a 2D plate (a scene without a tube): each dry wall particle with a wet one of its surface beside it, the
-  edge of the wetted wall, is claimed by the liquid particle nearest to its point on the wall's surface: one site
-  per piece of contact line whatever the angle (under an overhang the liquid at the line stands higher than the
-  first layer). The angle there is the cap's: the circle (sphere) with the mean fitted curvature of the surface
-  particles within CAP_REACH l0 of the site and more than CAP_LIFT l0 above the wall, off the contact line, its
-  centre fitted to them, taken out half a spacing to the surface and met with the wall's surface plane, as the
-  cap probe measures the whole cap (docs/wettability.md, "One site per contact line").
-- Sites at a tube and on a 3D plate: liquid particles less than one spacing above a wall's surface, in front of it, with a dry wall
-  particle (no liquid over it) of that same surface within 1.5 l0: the edge of the wetted wall, under an overhang. At
+- Sites on a 2D plate with ``wettability.contact_line_sites = one_per_line``: each dry wall particle with a wet
+  one of its surface beside it, the edge of the wetted wall, is claimed by the liquid particle nearest to its
+  point on the wall's surface: one site per piece of contact line whatever the angle (under an overhang the liquid
+  at the line stands higher than the first layer). The angle there is the cap's: the circle (sphere) with the
+  mean fitted curvature of the surface particles within CAP_REACH l0 of the site and more than CAP_LIFT l0 above
+  the wall, off the contact line, its centre fitted to them, taken out half a spacing to the surface and met with
+  the wall's surface plane, as the cap probe measures the whole cap (docs/wettability.md, "One site per contact
+  line").
+- Sites otherwise (the default, tubes and 3D plates): liquid particles less than one spacing above a wall's
+  surface, in front of it, with a dry wall particle (no liquid over it) of that same surface within 1.5 l0: the
+  edge of the wetted wall, under an overhang too. At
   an edge of the solid (a tube's tip) the wall does not run on beside the liquid, so no site there pulls the
   liquid round it: the contact line is free to take any angle at an edge, as Gibbs' criterion has it.
 - The angle at those sites: the plane fitted through the surface particles around it, bent by the curvature of the

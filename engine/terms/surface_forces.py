@@ -55,6 +55,9 @@ class SurfaceForces:
         self.uses_potential = bool(np.any(self.coefficients != 0.0))
         self.has_forces = self.uses_potential or self.paper is not None or self.adhesion_tension is not None
         self.contact_cosine = None      # cos(theta) at the contact-line sites of the last step (NaN elsewhere)
+        # one site per piece of line on a 2D plate, where the case asks for it (engine/terms/contact_line.py)
+        self.one_site_per_line = self.adhesion_tension is not None and d == 2 and scene.tube is None and \
+            wettability.contact_line_sites == "one_per_line"
         self.curvature_radius = numerics.radius("curvature")
         self.re_normal = numerics.radius("number_density")
 
@@ -84,17 +87,17 @@ class SurfaceForces:
 
     def contact_line_acceleration(self, sim, neighbours):
         """The unbalanced Young force on the contact line, shared out over the liquid at it
-        (engine/terms/contact_line.py); the sites and their angles are kept in ``contact_cosine``. On a 2D plate the
-        sites are the liquid nearest to the edge of the wetted wall and the angle is the cap's near them
-        (:meth:`_plate_line_force`); at a tube, whose tip is an edge of the solid, and on a 3D plate (where a drop
-        spreading to 60 deg flung liquid off the plate with the 2D sites, docs/wettability.md) the edge particles
-        within reach of a dry wall of their own surface and the angle of the surface beside them
-        (:meth:`_tube_line_force`)."""
+        (engine/terms/contact_line.py); the sites and their angles are kept in ``contact_cosine``. By default the
+        sites are the edge particles within reach of a dry wall of their own surface and the angle that of the
+        surface beside them (:meth:`_edge_line_force`); with ``wettability.contact_line_sites = one_per_line`` on a
+        2D plate, the liquid nearest to the edge of the wetted wall and the cap's angle near it
+        (:meth:`_plate_line_force`; not at a tube, whose tip is an edge of the solid, nor on a 3D plate, where a
+        drop spreading to 60 deg flung liquid off the plate with it, docs/wettability.md)."""
         contact = self.contact_faces(sim, neighbours)
-        if sim.scene.tube is None and self.dimension == 2:
+        if self.one_site_per_line:
             force = self._plate_line_force(sim, neighbours, contact)
         else:
-            force = self._tube_line_force(sim, neighbours, contact)
+            force = self._edge_line_force(sim, neighbours, contact)
         p, nl = sim.particles, neighbours
         spread = min(SPREAD * self.l0, self.curvature_radius)
         return spread_line_force(p.position, nl.period, *nl.within(spread), force, sim.is_fluid, sim.density, self.l0,
@@ -119,9 +122,9 @@ class SurfaceForces:
                                                                  kappa, self.l0, self.sigma, self.adhesion_tension)
         return force
 
-    def _tube_line_force(self, sim, neighbours, contact):
-        """Line force (N/m) at the edge particles of a tube's or a 3D plate's wetted walls (a dry wall particle of
-        their own surface within EDGE_REACH l0), from the plane of the surface beside each."""
+    def _edge_line_force(self, sim, neighbours, contact):
+        """Line force (N/m) at the edge particles of the wetted walls (a dry wall particle of their own surface
+        within EDGE_REACH l0), from the plane of the surface beside each."""
         p, nl = sim.particles, neighbours
         surface = sim.surface & sim.is_fluid
         is_wall = p.kind == WALL
