@@ -111,11 +111,10 @@ class Simulation:
         # With a surface pressure (negative pressures kept) walls meet the liquid at a contact line: a wall particle
         # there would hold the suction of its own density deficit, and a dry one (on the free surface) its P = 0;
         # both would pull the liquid along the wall. So walls get the one-sided density source of thin walls
-        # (below), and dry wall particles are left out of the liquid's pressure gradient (and with one site per
-        # contact line its pressure equation): a wall the liquid does not touch holds no pressure (docs/wettability.md).
+        # (below), and dry wall particles are left out of the liquid's pressure gradient, and with one site per
+        # contact line (wettability.contact_line_sites) out of its pressure equation too: a wall the liquid does not
+        # touch holds no pressure against it (docs/wettability.md, "One site per contact line").
         self.walls_one_sided = self.surface_pressure
-        # with one site per piece of contact line (wettability.contact_line_sites) dry walls are out of the pressure
-        # equation too (docs/wettability.md, "One site per contact line")
         self.dry_walls_outside = self.surface_pressure and self.surface_forces.one_site_per_line
         self.inflow = scene.inflow
         self.shifting = Shifting(numerics) if numerics.shifting.method != "none" else None
