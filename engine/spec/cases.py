@@ -357,6 +357,11 @@ class SessileDropCase(DropCaseBase):
         if self.ambient is not None:
             raise ValueError("sessile_drop with an ambient in particles is not supported yet: leave ambient out "
                              "(the energies are tensions against the ambient)")
+        if self.wettability.contact_line_sites == "one_per_line" and \
+                (self.numerics.dimension != 2 or self.tension_method() != "surface_pressure"):
+            raise ValueError(f"wettability.contact_line_sites = 'one_per_line' needs numerics.dimension = 2 and "
+                             f"tension_model = 'surface_pressure' (got dimension {self.numerics.dimension}, "
+                             f"{self.tension_method()!r}): use 'edge_particles'")
         angle = self.young_angle_deg() if self.wettability.model != "contact_angle" else self.wettability.contact_angle
         reach, start_height = self.numerics.largest_radius(self.tension_method()), self.cap_height(self.initial_angle)
         if start_height < reach:
@@ -468,6 +473,9 @@ class CatheterInjectionCase(CaseBase):
     @model_validator(mode="after")
     def _surface_pressure_needs_a_free_surface(self):
         surface_pressure_checks(self, self.ambient_model == "particles", "use ambient_model = 'reduced_gravity'")
+        if self.wettability.contact_line_sites == "one_per_line":
+            raise ValueError("wettability.contact_line_sites = 'one_per_line' is for a 2D plate, not a tube (its tip "
+                             "is an edge of the solid): use 'edge_particles'")
         return self
 
     def tension(self) -> float:

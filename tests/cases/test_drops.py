@@ -14,6 +14,7 @@ from engine.particles import WALL
 from engine.scene import build_scene
 from engine.simulate import Simulation
 from engine.spec import load_case
+from engine.spec.loading import SpecError
 from tests.conftest import CASES
 
 ANGLES_GAMMA_L, ANGLES_GAMMA_SL = 10.8e-3, 10.0e-3
@@ -106,6 +107,15 @@ def test_each_contact_line_has_one_site(start):
         liquid = np.flatnonzero(sim.is_fluid)
         distance = np.linalg.norm(sim.particles.position[liquid] - sim.particles.position[first], axis=1)
         assert liquid[np.argmin(distance)] == i
+
+
+@pytest.mark.parametrize("case, overrides", [("sessile_drop_3d.yaml", []),
+                                             ("sessile_drop_2d.yaml", ["tension_model=potential"]),
+                                             ("catheter_preview_3d.yaml", [])])
+def test_one_site_per_line_is_refused_where_it_does_not_act(case, overrides):
+    """The option acts on 2D plates with the surface pressure only; elsewhere the case is refused, naming it."""
+    with pytest.raises(SpecError, match="contact_line_sites"):
+        load_case(CASES / case, [*overrides, "wettability.contact_line_sites=one_per_line"])
 
 
 def test_the_contact_line_holds_the_pressure_of_the_surface_beside_it():
