@@ -20,9 +20,9 @@ With the ``contact_angle`` wettability model the adhesion tension is sigma cos(t
   point on the wall's surface: one site per piece of contact line whatever the angle (under an overhang the liquid
   at the line stands higher than the first layer). The angle there is the cap's: the circle (sphere) with the
   mean fitted curvature of the surface particles within CAP_REACH l0 of the site and more than CAP_LIFT l0 above
-  the wall, off the contact line, its centre fitted to them, taken out half a spacing to the surface and met with
-  the wall's surface plane, as the cap probe measures the whole cap (docs/wettability.md, "One site per contact
-  line").
+  the wall (within CAP_FAR l0 where a flat cap has too few nearer), off the contact line, its centre fitted to
+  them, taken out half a spacing to the surface and met with the wall's surface plane, as the cap probe measures
+  the whole cap (docs/wettability.md, "One site per contact line").
 - Sites otherwise (the default, tubes and 3D plates): liquid particles less than one spacing above a wall's
   surface, in front of it, with a dry wall particle (no liquid over it) of that same surface within 1.5 l0: the
   edge of the wetted wall, under an overhang too. At
@@ -58,6 +58,7 @@ BESIDE = 1.1          # a dry wall particle with a wet one of its surface this m
 CLAIM_REACH = 2.0     # ... and the liquid particle nearest to it, within this many l0, is a site of the contact line
 CAP_REACH = 6.0       # a site's angle is fitted through the surface particles within this many l0 of it
 CAP_LIFT = 1.5        # ... and more than this many l0 above its wall's surface (as the cap probe fits the cap)
+CAP_FAR = 12.0        # ... or, where fewer than dim + 1 are, through those within this many l0
 GAUSS_NEWTON = 6      # iterations of the fit of the circle's centre
 
 
@@ -219,20 +220,25 @@ def contact_line_forces(pos, period, start, index, surface, edge, is_wall, faces
 @njit(cache=True)
 def _cap_circle(pos, period, i, surface_index, normals, kappa, wx, wy, wz, height, l0, dim):
     """The contact angle at site i from the circle (sphere) through the surface particles within CAP_REACH l0 of
-    it and more than CAP_LIFT l0 above its wall's surface (``surface_index``: the free-surface liquid particles off
-    the contact line), with the radius of their mean fitted curvature ``kappa`` (1/m) and the centre fitted to
-    them, taken out to the surface half a spacing outside the particles and met with the wall's surface plane
+    it and more than CAP_LIFT l0 above its wall's surface, or within CAP_FAR l0 where fewer than dim + 1 are
+    nearer (``surface_index``: the free-surface liquid particles off the contact line), with the radius of their
+    mean fitted curvature ``kappa`` (1/m) and the centre fitted to them, taken out to the surface half a spacing outside the particles and met with the wall's surface plane
     (``height``: the site's height above it, m; (wx, wy, wz) its normal): the cap probe's measurement
     (engine/observe/drops.py) made near the site. Returns (cos theta, the unit direction out from the liquid
     along the wall, True), or False in the last place where fewer than dim + 1 points lie there."""
     nx, ny, nz = normals[i, 0], normals[i, 1], normals[i, 2]
-    chosen = np.zeros(len(surface_index), dtype=np.bool_)
+    distance = np.full(len(surface_index), np.inf)      # of the surface particles above the lift, the others inf
     for k in range(len(surface_index)):
         j = surface_index[k]
         if np.isnan(kappa[j]) or normals[j, 0] * nx + normals[j, 1] * ny + normals[j, 2] * nz < 0.0:
             continue
         ox, oy, oz, r = pair_offset(pos, i, j, period)
-        chosen[k] = r < CAP_REACH * l0 and height + ox * wx + oy * wy + oz * wz > CAP_LIFT * l0
+        if height + ox * wx + oy * wy + oz * wz > CAP_LIFT * l0:
+            distance[k] = r
+    chosen = distance < CAP_REACH * l0
+    if chosen.sum() < dim + 1:
+        # a flat cap rises above the lift only beyond CAP_REACH: its points within CAP_FAR
+        chosen = distance < CAP_FAR * l0
     points = int(chosen.sum())
     if points < dim + 1:
         return 0.0, 0.0, 0.0, 0.0, False

@@ -10,11 +10,9 @@ import math
 import numpy as np
 import pytest
 
-from engine.particles import WALL
 from engine.scene import build_scene
 from engine.simulate import Simulation
 from engine.spec import load_case
-from engine.spec.loading import SpecError
 from tests.conftest import CASES
 
 ANGLES_GAMMA_L, ANGLES_GAMMA_SL = 10.8e-3, 10.0e-3
@@ -82,40 +80,6 @@ def test_contact_line_force_pushes_towards_young_from_either_side(start):
         outward[young] = (acceleration * np.sign(x))[sim.is_fluid].sum()
         assert np.abs(acceleration[~sim.is_fluid]).max() == 0.0
     assert outward[30.0] > 0.0 > outward[150.0]
-
-
-@pytest.mark.parametrize("start", [60.0, 120.0, 150.0])
-def test_each_contact_line_has_one_site(start):
-    """With one site per contact line, a cap started at 60, 120 or 150 deg has one site at each edge, the liquid
-    particle nearest to the edge of the wetted plate (engine/terms/contact_line.py, contact_line_claims), also under the overhang; the
-    default edge particles give two to a line here (docs/wettability.md, "One site per contact line")."""
-    drop = load_case(CASES / "sessile_drop_2d.yaml", ["liquid.viscosity=0.05", "drop_radius=1e-3", "numerics.l0=1e-4",
-                                                      "plate_width=1e-2", f"initial_angle={start}",
-                                                      "wettability.contact_line_sites=one_per_line",
-                                                      *energies_for(90.0)])
-    sim = Simulation(drop, build_scene(drop))
-    for _ in range(2):      # the first step finds the dry wall, the second measures the contact line
-        sim.begin_step()
-        sim.step(1e-6)
-    sites = np.flatnonzero(~np.isnan(sim.surface_forces.contact_cosine))
-    x = sim.particles.position[sites, 0]
-    assert (x > 0).sum() == 1 and (x < 0).sum() == 1
-    dry = sim.surface & (sim.particles.kind == WALL)
-    for i in sites:     # the site is the liquid nearest to the first dry wall particle beyond it
-        wall = np.flatnonzero(dry & (np.sign(sim.particles.position[:, 0]) == np.sign(sim.particles.position[i, 0])))
-        first = wall[np.argmin(np.abs(sim.particles.position[wall, 0]))]
-        liquid = np.flatnonzero(sim.is_fluid)
-        distance = np.linalg.norm(sim.particles.position[liquid] - sim.particles.position[first], axis=1)
-        assert liquid[np.argmin(distance)] == i
-
-
-@pytest.mark.parametrize("case, overrides", [("sessile_drop_3d.yaml", []),
-                                             ("sessile_drop_2d.yaml", ["tension_model=potential"]),
-                                             ("catheter_preview_3d.yaml", [])])
-def test_one_site_per_line_is_refused_where_it_does_not_act(case, overrides):
-    """The option acts on 2D plates with the surface pressure only; elsewhere the case is refused, naming it."""
-    with pytest.raises(SpecError, match="contact_line_sites"):
-        load_case(CASES / case, [*overrides, "wettability.contact_line_sites=one_per_line"])
 
 
 def test_the_contact_line_holds_the_pressure_of_the_surface_beside_it():
@@ -205,19 +169,6 @@ def test_sessile_drop_2d_angle_within_3_degrees_of_young(angle, run_case, reques
                                    "drop_radius=1e-3", "numerics.l0=1e-4", "plate_width=1e-2",
                                    "numerics.end_time=0.4",
                                    "numerics.output_interval=0.02", *energies_for(angle))
-    assert process.returncode == 0, process.stderr
-    assert abs(summary["metrics"]["contact_angle_deg"] - angle) <= 3.0
-
-
-# with one site per contact line (wettability.contact_line_sites = one_per_line) at output intervals 0.02 (these
-# tests) / 0.025 / 0.04 s: 30.2 / 30.2 / 30.6, 118.25 / 119.3 / 117.6 and 148.4 / 148.7 / 148.7 deg; 59.9 and 89.75
-# deg at 0.02 s; the Table 2 drop with it stops at 34.6 deg (docs/wettability.md, "One site per contact line")
-@pytest.mark.parametrize("angle", [30.0, 60.0, 90.0, 120.0, 150.0], ids=lambda a: f"young{a:g}")
-def test_sessile_drop_2d_one_site_per_line_within_3_degrees_of_young(angle, run_case):
-    process, summary, _ = run_case(CASES / "sessile_drop_2d.yaml", "liquid.viscosity=0.05", "liquid.density=1000",
-                                   "drop_radius=1e-3", "numerics.l0=1e-4", "plate_width=1e-2",
-                                   "numerics.end_time=0.4", "numerics.output_interval=0.02",
-                                   "wettability.contact_line_sites=one_per_line", *energies_for(angle))
     assert process.returncode == 0, process.stderr
     assert abs(summary["metrics"]["contact_angle_deg"] - angle) <= 3.0
 

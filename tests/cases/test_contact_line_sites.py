@@ -1,0 +1,87 @@
+"""One site per contact line on a 2D plate, ``wettability.contact_line_sites = one_per_line`` (issue 3;
+engine/terms/contact_line.py; docs/wettability.md, "One site per contact line"). In a file of their own so that
+these long runs go to another test process than test_drops.py's.
+"""
+import numpy as np
+import pytest
+
+from engine.particles import WALL
+from engine.scene import build_scene
+from engine.simulate import Simulation
+from engine.spec import load_case
+from engine.spec.loading import SpecError
+from tests.cases.test_drops import energies_for
+from tests.conftest import CASES
+
+
+@pytest.mark.parametrize("start", [60.0, 120.0, 150.0])
+def test_each_contact_line_has_one_site(start):
+    """With one site per contact line, a cap started at 60, 120 or 150 deg has one site at each edge, the liquid
+    particle nearest to the edge of the wetted plate (engine/terms/contact_line.py, contact_line_claims), also under the overhang; the
+    default edge particles give two to a line here (docs/wettability.md, "One site per contact line")."""
+    drop = load_case(CASES / "sessile_drop_2d.yaml", ["liquid.viscosity=0.05", "drop_radius=1e-3", "numerics.l0=1e-4",
+                                                      "plate_width=1e-2", f"initial_angle={start}",
+                                                      "wettability.contact_line_sites=one_per_line",
+                                                      *energies_for(90.0)])
+    sim = Simulation(drop, build_scene(drop))
+    for _ in range(2):      # the first step finds the dry wall, the second measures the contact line
+        sim.begin_step()
+        sim.step(1e-6)
+    sites = np.flatnonzero(~np.isnan(sim.surface_forces.contact_cosine))
+    x = sim.particles.position[sites, 0]
+    assert (x > 0).sum() == 1 and (x < 0).sum() == 1
+    dry = sim.surface & (sim.particles.kind == WALL)
+    for i in sites:     # the site is the liquid nearest to the first dry wall particle beyond it
+        wall = np.flatnonzero(dry & (np.sign(sim.particles.position[:, 0]) == np.sign(sim.particles.position[i, 0])))
+        first = wall[np.argmin(np.abs(sim.particles.position[wall, 0]))]
+        liquid = np.flatnonzero(sim.is_fluid)
+        distance = np.linalg.norm(sim.particles.position[liquid] - sim.particles.position[first], axis=1)
+        assert liquid[np.argmin(distance)] == i
+
+
+@pytest.mark.parametrize("start", [20.0, 26.0])
+def test_a_flat_cap_keeps_its_sites(start):
+    """A cap started at 20 or 26 deg rises 1.5 l0 above the plate only beyond 6 l0 of its line; its circle reaches
+    further, so both sites have an angle and a force (without the further reach neither had one)."""
+    drop = load_case(CASES / "sessile_drop_2d.yaml", ["liquid.viscosity=0.05", "drop_radius=1e-3", "numerics.l0=1e-4",
+                                                      "plate_width=1.2e-2", f"initial_angle={start}",
+                                                      "wettability.contact_line_sites=one_per_line",
+                                                      *energies_for(start)])
+    sim = Simulation(drop, build_scene(drop))
+    for _ in range(2):
+        sim.begin_step()
+        sim.step(1e-6)
+    sites = np.flatnonzero(~np.isnan(sim.surface_forces.contact_cosine))
+    x = sim.particles.position[sites, 0]
+    assert (x > 0).sum() == 1 and (x < 0).sum() == 1
+
+
+@pytest.mark.parametrize("case, overrides", [("sessile_drop_3d.yaml", []),
+                                             ("sessile_drop_2d.yaml", ["tension_model=potential"]),
+                                             ("catheter_preview_3d.yaml", [])])
+def test_one_site_per_line_is_refused_where_it_does_not_act(case, overrides):
+    """The option acts on 2D plates with the surface pressure only; elsewhere the case is refused, naming it."""
+    with pytest.raises(SpecError, match="contact_line_sites"):
+        load_case(CASES / case, [*overrides, "wettability.contact_line_sites=one_per_line"])
+
+
+# at output intervals 0.02 (these tests) / 0.025 / 0.04 s: 30.2 / 30.2 / 30.6, 118.25 / 119.3 / 117.6 and
+# 148.4 / 148.7 / 148.7 deg; 59.9 and 89.75 deg at 0.02 s (before the circle could reach 12 l0 on a flat cap; with
+# it, at 0.02 s, 30.2 / 59.9 / 89.75 / 117.6 / 148.4 deg with two threads and 118.2 at 120 deg with one;
+# docs/wettability.md)
+@pytest.mark.parametrize("angle", [30.0, 60.0, 90.0, 120.0, 150.0], ids=lambda a: f"young{a:g}")
+def test_sessile_drop_2d_one_site_per_line_within_3_degrees_of_young(angle, run_case):
+    process, summary, _ = run_case(CASES / "sessile_drop_2d.yaml", "liquid.viscosity=0.05", "liquid.density=1000",
+                                   "drop_radius=1e-3", "numerics.l0=1e-4", "plate_width=1e-2",
+                                   "numerics.end_time=0.4", "numerics.output_interval=0.02",
+                                   "wettability.contact_line_sites=one_per_line", *energies_for(angle))
+    assert process.returncode == 0, process.stderr
+    assert abs(summary["metrics"]["contact_angle_deg"] - angle) <= 3.0
+
+
+def test_table_2_materials_give_26_degrees_with_one_site_per_line(run_case):
+    """The shipped Table 2 case as in test_drops.py with the option: measured 26.9 deg with one thread and 27.6 with
+    two (Young 26.1); before the circle could reach 12 l0 on a flat cap, 34.6 deg."""
+    process, summary, _ = run_case(CASES / "sessile_drop_2d.yaml", "wettability.contact_line_sites=one_per_line")
+    assert process.returncode == 0, process.stderr
+    assert abs(summary["metrics"]["contact_angle_deg"] - 26.1) <= 3.0
