@@ -17,7 +17,7 @@ With the ``contact_angle`` wettability model the adhesion tension is sigma cos(t
 
 - Sites on a 2D plate with ``wettability.contact_line_sites = one_per_line``: each dry wall particle with a wet
   one of its surface beside it, the edge of the wetted wall, is claimed by the liquid particle nearest to its
-  point on the wall's surface: one site per piece of contact line whatever the angle (under an overhang the liquid
+  point on the wall's surface (dry here: no liquid within WET_REACH l0 of that point, :func:`dry_plate`): one site per piece of contact line whatever the angle (under an overhang the liquid
   at the line stands higher than the first layer). The angle there is the cap's: the circle (sphere) with the
   mean fitted curvature of the surface particles within CAP_REACH l0 of the site and more than CAP_LIFT l0 above
   the wall (within CAP_FAR l0 where a flat cap has too few nearer), off the contact line, its centre fitted to
@@ -59,6 +59,7 @@ CLAIM_REACH = 2.0     # ... and the liquid particle nearest to it, within this m
 CAP_REACH = 6.0       # a site's angle is fitted through the surface particles within this many l0 of it
 CAP_LIFT = 1.5        # ... and more than this many l0 above its wall's surface (as the cap probe fits the cap)
 CAP_FAR = 12.0        # ... or, where fewer than dim + 1 are, through those within this many l0
+WET_REACH = 1.0       # a plate's wall particle is wet where liquid lies within this many l0 of its surface point
 GAUSS_NEWTON = 6      # iterations of the fit of the circle's centre
 
 
@@ -468,6 +469,35 @@ def dry_faces(pos, period, start, index, wetting, rows, faces, face_depth, l0):
                     wet = True
                     break
             dry[j, f] = not wet
+    return dry
+
+
+@njit(cache=True, parallel=True)
+def dry_plate(pos, period, start, index, is_fluid, rows, normals, depth, l0):
+    """For the wall particles in ``rows`` (a plate's first layer; others: False), True where no liquid particle
+    lies within WET_REACH l0 of the particle's point on the wall's surface, in front of it: the plate is wet where
+    liquid stands on it. The edge of the wetted plate that :func:`contact_line_claims` reads from these moves with
+    the nearest liquid; the free-surface flag of the wall particles, a threshold on their number density, flipped
+    at the line from step to step and the claim with it (a Table 2 drop's line jumped 2 l0 each step)."""
+    n, dim = pos.shape
+    dry = np.zeros(n, dtype=np.bool_)
+    for j in prange(n):
+        if not rows[j]:
+            continue
+        wx, wy = normals[j, 0], normals[j, 1]
+        wz = normals[j, 2] if dim == 3 else 0.0
+        wet = False
+        for m in range(start[j], start[j + 1]):
+            k = index[m]
+            if not is_fluid[k]:
+                continue
+            ox, oy, oz, _ = pair_offset(pos, j, k, period)      # from the wall particle to k
+            height = ox * wx + oy * wy + oz * wz - depth[j]
+            along2 = ox * ox + oy * oy + oz * oz - (height + depth[j]) ** 2
+            if height > -FRONT * l0 and along2 + height * height < (WET_REACH * l0) ** 2:
+                wet = True
+                break
+        dry[j] = not wet
     return dry
 
 

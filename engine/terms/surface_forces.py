@@ -12,9 +12,9 @@ import numpy as np
 
 from engine.particles import FLUID, INFLOW, WALL
 from engine.spec.cases import wall_layers
-from engine.terms.contact_line import (EDGE_REACH, SPREAD, claimed_contact_line_forces, contact_line_claims,
-                                      contact_line_edge, contact_line_forces, dry_faces, spread_line_force,
-                                      without_site_nearby)
+from engine.terms.contact_line import (EDGE_REACH, SPREAD, WET_REACH, claimed_contact_line_forces,
+                                      contact_line_claims, contact_line_edge, contact_line_forces, dry_faces,
+                                      dry_plate, spread_line_force, without_site_nearby)
 from engine.terms.interfacial_tension import potential_acceleration
 from engine.terms.surface_curvature import fill_unfitted, outward_normals, surface_curvature
 from engine.terms.wettability import flat_surface_sums, option_codes, paper_acceleration, pair_coefficients
@@ -109,8 +109,16 @@ class SurfaceForces:
         p, nl = sim.particles, neighbours
         faces, face_depth, face_dry, _ = contact
         surface = sim.surface & sim.is_fluid
+        # the edge of the wetted plate from where liquid stands on it: a low number density at the line flips
+        # from step to step, and the claim with it (docs/wettability.md, "One site per contact line")
+        first_layer = (p.kind == WALL) & (p.wall_depth < self.l0)
+        standing_dry = face_dry.copy()
+        standing_dry[:, 0] = np.where(first_layer, dry_plate(p.position, nl.period,
+                                                             *nl.within((WET_REACH + 1.0) * self.l0), sim.is_fluid,
+                                                             first_layer, p.wall_normal, p.wall_depth, self.l0),
+                                      face_dry[:, 0])
         claim_wall, claim_face, claims = contact_line_claims(p.position, nl.period, nl.start, nl.index, sim.is_fluid,
-                                                             p.kind == WALL, faces, face_depth, face_dry, self.l0)
+                                                             p.kind == WALL, faces, face_depth, standing_dry, self.l0)
         normals = outward_normals(p.position, nl.period, *nl.within(self.re_normal), surface | (claim_wall >= 0),
                                   sim.in_equation, self.re_normal)
         kappa = surface_curvature(p.position, nl.period, nl.start, nl.index, surface, normals, self.curvature_radius,

@@ -65,10 +65,8 @@ def test_one_site_per_line_is_refused_where_it_does_not_act(case, overrides):
         load_case(CASES / case, [*overrides, "wettability.contact_line_sites=one_per_line"])
 
 
-# at output intervals 0.02 (these tests) / 0.025 / 0.04 s: 30.2 / 30.2 / 30.6, 118.25 / 119.3 / 117.6 and
-# 148.4 / 148.7 / 148.7 deg; 59.9 and 89.75 deg at 0.02 s (before the circle could reach 12 l0 on a flat cap; with
-# it, at 0.02 s, 30.2 / 59.9 / 89.75 / 117.6 / 148.4 deg with two threads and 118.2 at 120 deg with one;
-# docs/wettability.md)
+# 30.4 / 59.9 / 89.75 / 119.2 / 148.65 deg at output intervals 0.02 (these tests), 0.025 and 0.04 s, with one
+# thread and with two (docs/wettability.md, "One site per contact line")
 @pytest.mark.parametrize("angle", [30.0, 60.0, 90.0, 120.0, 150.0], ids=lambda a: f"young{a:g}")
 def test_sessile_drop_2d_one_site_per_line_within_3_degrees_of_young(angle, run_case):
     process, summary, _ = run_case(CASES / "sessile_drop_2d.yaml", "liquid.viscosity=0.05", "liquid.density=1000",
@@ -80,8 +78,8 @@ def test_sessile_drop_2d_one_site_per_line_within_3_degrees_of_young(angle, run_
 
 
 def test_table_2_materials_give_26_degrees_with_one_site_per_line(run_case):
-    """The shipped Table 2 case as in test_drops.py with the option: measured 26.9 deg with one thread and 27.6 with
-    two (Young 26.1); before the circle could reach 12 l0 on a flat cap, 34.6 deg."""
+    """The shipped Table 2 case as in test_drops.py with the option: measured 26.55 deg with one thread and 26.3
+    with two (Young 26.1); before the circle could reach 12 l0 on a flat cap, 34.6 deg."""
     process, summary, _ = run_case(CASES / "sessile_drop_2d.yaml", "wettability.contact_line_sites=one_per_line")
     assert process.returncode == 0, process.stderr
     assert abs(summary["metrics"]["contact_angle_deg"] - 26.1) <= 3.0
