@@ -17,8 +17,9 @@ With the ``contact_angle`` wettability model the adhesion tension is sigma cos(t
 
 - Sites on a 2D plate with ``wettability.contact_line_sites = one_per_line``: each dry wall particle with a wet
   one of its surface beside it, the edge of the wetted wall, is claimed by the liquid particle nearest to its
-  point on the wall's surface (dry here: no liquid within WET_REACH l0 of that point, :func:`dry_plate`): one site per piece of contact line whatever the angle (under an overhang the liquid
-  at the line stands higher than the first layer). The angle there is the cap's: the circle (sphere) with the
+  point on the wall's surface (dry here: no liquid within WET_REACH l0 of that point, :func:`dry_plate`): one
+  site per piece of contact line whatever the angle (under an overhang the liquid at the line stands higher than
+  the first layer). The angle there is the cap's: the circle (sphere) with the
   mean fitted curvature of the surface particles within CAP_REACH l0 of the site and more than CAP_LIFT l0 above
   the wall (within CAP_FAR l0 where a flat cap has too few nearer), off the contact line, its centre fitted to
   them, taken out half a spacing to the surface and met with the wall's surface plane, as the cap probe measures
@@ -223,10 +224,11 @@ def _cap_circle(pos, period, i, surface_index, normals, kappa, wx, wy, wz, heigh
     """The contact angle at site i from the circle (sphere) through the surface particles within CAP_REACH l0 of
     it and more than CAP_LIFT l0 above its wall's surface, or within CAP_FAR l0 where fewer than dim + 1 are
     nearer (``surface_index``: the free-surface liquid particles off the contact line), with the radius of their
-    mean fitted curvature ``kappa`` (1/m) and the centre fitted to them, taken out to the surface half a spacing outside the particles and met with the wall's surface plane
-    (``height``: the site's height above it, m; (wx, wy, wz) its normal): the cap probe's measurement
-    (engine/observe/drops.py) made near the site. Returns (cos theta, the unit direction out from the liquid
-    along the wall, True), or False in the last place where fewer than dim + 1 points lie there."""
+    mean fitted curvature ``kappa`` (1/m) and the centre fitted to them, taken out to the surface half a spacing
+    outside the particles and met with the wall's surface plane (``height``: the site's height above it, m;
+    (wx, wy, wz) its normal): the cap probe's measurement (engine/observe/drops.py) made near the site. Returns
+    (cos theta, the unit direction out from the liquid along the wall, True), or False in the last place where
+    fewer than dim + 1 points lie there."""
     nx, ny, nz = normals[i, 0], normals[i, 1], normals[i, 2]
     distance = np.full(len(surface_index), np.inf)      # of the surface particles above the lift, the others inf
     for k in range(len(surface_index)):
@@ -492,9 +494,9 @@ def dry_plate(pos, period, start, index, is_fluid, rows, normals, depth, l0):
             if not is_fluid[k]:
                 continue
             ox, oy, oz, _ = pair_offset(pos, j, k, period)      # from the wall particle to k
-            height = ox * wx + oy * wy + oz * wz - depth[j]
-            along2 = ox * ox + oy * oy + oz * oz - (height + depth[j]) ** 2
-            if height > -FRONT * l0 and along2 + height * height < (WET_REACH * l0) ** 2:
+            # ... and from its point on the wall's surface
+            fx, fy, fz = ox - depth[j] * wx, oy - depth[j] * wy, oz - depth[j] * wz
+            if fx * wx + fy * wy + fz * wz > -FRONT * l0 and fx * fx + fy * fy + fz * fz < (WET_REACH * l0) ** 2:
                 wet = True
                 break
         dry[j] = not wet

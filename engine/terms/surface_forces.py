@@ -109,16 +109,9 @@ class SurfaceForces:
         p, nl = sim.particles, neighbours
         faces, face_depth, face_dry, _ = contact
         surface = sim.surface & sim.is_fluid
-        # the edge of the wetted plate from where liquid stands on it: a low number density at the line flips
-        # from step to step, and the claim with it (docs/wettability.md, "One site per contact line")
-        first_layer = (p.kind == WALL) & (p.wall_depth < self.l0)
-        standing_dry = face_dry.copy()
-        standing_dry[:, 0] = np.where(first_layer, dry_plate(p.position, nl.period,
-                                                             *nl.within((WET_REACH + 1.0) * self.l0), sim.is_fluid,
-                                                             first_layer, p.wall_normal, p.wall_depth, self.l0),
-                                      face_dry[:, 0])
         claim_wall, claim_face, claims = contact_line_claims(p.position, nl.period, nl.start, nl.index, sim.is_fluid,
-                                                             p.kind == WALL, faces, face_depth, standing_dry, self.l0)
+                                                             p.kind == WALL, faces, face_depth,
+                                                             self._standing_dry(sim, nl, face_dry), self.l0)
         normals = outward_normals(p.position, nl.period, *nl.within(self.re_normal), surface | (claim_wall >= 0),
                                   sim.in_equation, self.re_normal)
         kappa = surface_curvature(p.position, nl.period, nl.start, nl.index, surface, normals, self.curvature_radius,
@@ -129,6 +122,18 @@ class SurfaceForces:
                                                                  faces, face_depth, np.flatnonzero(off_line), normals,
                                                                  kappa, self.l0, self.sigma, self.adhesion_tension)
         return force
+
+    def _standing_dry(self, sim, neighbours, face_dry):
+        """``face_dry`` with the plate's first wall layer dry where no liquid stands on it (:func:`dry_plate`): the
+        free-surface flag, a threshold on the number density, flips at the line from step to step, and the claim
+        with it (docs/wettability.md, "One site per contact line")."""
+        p = sim.particles
+        first_layer = (p.kind == WALL) & (p.wall_depth < self.l0)
+        dry = face_dry.copy()
+        standing = dry_plate(p.position, neighbours.period, *neighbours.within((WET_REACH + 1.0) * self.l0),
+                             sim.is_fluid, first_layer, p.wall_normal, p.wall_depth, self.l0)
+        dry[first_layer, 0] = standing[first_layer]
+        return dry
 
     def _edge_line_force(self, sim, neighbours, contact):
         """Line force (N/m) at the edge particles of the wetted walls (a dry wall particle of their own surface

@@ -17,8 +17,9 @@ from tests.conftest import CASES
 @pytest.mark.parametrize("start", [60.0, 120.0, 150.0])
 def test_each_contact_line_has_one_site(start):
     """With one site per contact line, a cap started at 60, 120 or 150 deg has one site at each edge, the liquid
-    particle nearest to the edge of the wetted plate (engine/terms/contact_line.py, contact_line_claims), also under the overhang; the
-    default edge particles give two to a line here (docs/wettability.md, "One site per contact line")."""
+    particle nearest to the edge of the wetted plate (engine/terms/contact_line.py, contact_line_claims), also
+    under the overhang; the default edge particles give two to a line here (docs/wettability.md, "One site per
+    contact line")."""
     drop = load_case(CASES / "sessile_drop_2d.yaml", ["liquid.viscosity=0.05", "drop_radius=1e-3", "numerics.l0=1e-4",
                                                       "plate_width=1e-2", f"initial_angle={start}",
                                                       "wettability.contact_line_sites=one_per_line",
