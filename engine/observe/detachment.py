@@ -19,50 +19,14 @@ flung sideways), is removed: it can no longer act on anything (its particles sta
 import math
 
 import numpy as np
-from numba import njit
 
+from engine.kernels.clusters import label_clusters
 from engine.observe.references import harkins_brown_volume
 from engine.particles import FLUID
 from engine.simulate import Observer
 
 LINK = 1.5      # l0: particles closer than this belong to one cluster
 CONFIRM = 5     # steps a cluster must stay apart before it counts as detached
-
-
-@njit(cache=True)
-def _find(parent, i):
-    while parent[i] != i:
-        parent[i] = parent[parent[i]]
-        i = parent[i]
-    return i
-
-
-@njit(cache=True)
-def label_clusters(pos, start, index, member, link):
-    """Cluster label of every member particle (the smallest index in its cluster), -1 for non-members."""
-    n = member.shape[0]
-    parent = np.arange(n)
-    link2 = link * link
-    for i in range(n):
-        if not member[i]:
-            continue
-        for m in range(start[i], start[i + 1]):
-            j = index[m]
-            if j <= i or not member[j]:
-                continue
-            r2 = 0.0
-            for a in range(pos.shape[1]):
-                dx = pos[j, a] - pos[i, a]
-                r2 += dx * dx
-            if r2 < link2:
-                ri, rj = _find(parent, i), _find(parent, j)
-                if ri != rj:
-                    parent[max(ri, rj)] = min(ri, rj)
-    labels = np.full(n, -1)
-    for i in range(n):
-        if member[i]:
-            labels[i] = _find(parent, i)
-    return labels
 
 
 def tube_contact_angle_deg(sim, liquid):
@@ -129,7 +93,7 @@ class DetachmentProbe(Observer):
         liquid = self._liquid(sim)
         # the list was refreshed before the step's last moves (collisions, the corrector): a short list with a skin's
         # room beyond the link still holds every linked pair
-        labels = label_clusters(p.position, *nl.within(LINK * sim.l0 + nl.skin), liquid, LINK * sim.l0)
+        labels = label_clusters(p.position, nl.period, *nl.within(LINK * sim.l0 + nl.skin), liquid, LINK * sim.l0)
         return liquid, labels, np.unique(labels[liquid & self._touching_the_tube(sim)])
 
     def on_step(self, sim, health):

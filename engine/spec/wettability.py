@@ -48,8 +48,8 @@ class Wettability(BaseModel):
         "edge_particles, the liquid within 1.5 l0 of a dry wall particle, its angle from the plane of the surface "
         "beside it (the default); one_per_line, the liquid nearest to the edge of the wetted wall, its angle from "
         "the cap's circle near it, with dry walls out of the pressure equation (the benchmark drop's five Young "
-        "angles and the Table 2 drop within 3 deg, but the Table 2 drop grows a foot; docs/wettability.md). Tubes "
-        "and 3D plates always use edge_particles.")
+        "angles and the Table 2 drop within 3 deg, but the settled Table 2 drop has a burst of spurious speed; "
+        "docs/wettability.md). Tubes and 3D plates always use edge_particles.")
 
     @model_validator(mode="after")
     def _angle_only_where_used(self):

@@ -19,7 +19,9 @@ With the ``contact_angle`` wettability model the adhesion tension is sigma cos(t
   one of its surface beside it, the edge of the wetted wall, is claimed by the liquid particle nearest to its
   point on the wall's surface (dry here: no liquid within WET_REACH l0 of that point, :func:`dry_plate`): one
   site per piece of contact line whatever the angle (under an overhang the liquid at the line stands higher than
-  the first layer). The angle there is the cap's: the circle (sphere) with the
+  the first layer). Only bodies of liquid (particles linked within BODY_LINK l0) of LEAST_BODY particles or more
+  wet the plate and hold sites: a fragment flung off the line has no cap to measure. The angle there is the cap's:
+  the circle (sphere) through the site's own body, with the
   mean fitted curvature of the surface particles within CAP_REACH l0 of the site and more than CAP_LIFT l0 above
   the wall (within CAP_FAR l0 where a flat cap has too few nearer), off the contact line, its centre fitted to
   them, taken out half a spacing to the surface and met with the wall's surface plane, as the cap probe measures
@@ -61,6 +63,8 @@ CAP_REACH = 6.0       # a site's angle is fitted through the surface particles w
 CAP_LIFT = 1.5        # ... and more than this many l0 above its wall's surface (as the cap probe fits the cap)
 CAP_FAR = 12.0        # ... or, where fewer than dim + 1 are, through those within this many l0
 WET_REACH = 1.0       # a plate's wall particle is wet where liquid lies within this many l0 of its surface point
+BODY_LINK = 1.5       # liquid particles closer than this many l0 are one body (a drop, or a fragment of one)
+LEAST_BODY = 10       # a body of fewer particles is a fragment: it neither wets a plate nor holds a site
 GAUSS_NEWTON = 6      # iterations of the fit of the circle's centre
 
 
@@ -220,10 +224,11 @@ def contact_line_forces(pos, period, start, index, surface, edge, is_wall, faces
 
 
 @njit(cache=True)
-def _cap_circle(pos, period, i, surface_index, normals, kappa, wx, wy, wz, height, l0, dim):
-    """The contact angle at site i from the circle (sphere) through the surface particles within CAP_REACH l0 of
-    it and more than CAP_LIFT l0 above its wall's surface, or within CAP_FAR l0 where fewer than dim + 1 are
-    nearer (``surface_index``: the free-surface liquid particles off the contact line), with the radius of their
+def _cap_circle(pos, period, i, surface_index, body, normals, kappa, wx, wy, wz, height, l0, dim):
+    """The contact angle at site i from the circle (sphere) through the surface particles of its own body (``body``:
+    the label of each particle's) within CAP_REACH l0 of it and more than CAP_LIFT l0 above its wall's surface, or
+    within CAP_FAR l0 where fewer than dim + 1 are nearer (``surface_index``: the free-surface liquid particles off
+    the contact line), with the radius of their
     mean fitted curvature ``kappa`` (1/m) and the centre fitted to them, taken out to the surface half a spacing
     outside the particles and met with the wall's surface plane (``height``: the site's height above it, m;
     (wx, wy, wz) its normal): the cap probe's measurement (engine/observe/drops.py) made near the site. Returns
@@ -233,7 +238,7 @@ def _cap_circle(pos, period, i, surface_index, normals, kappa, wx, wy, wz, heigh
     distance = np.full(len(surface_index), np.inf)      # of the surface particles above the lift, the others inf
     for k in range(len(surface_index)):
         j = surface_index[k]
-        if np.isnan(kappa[j]) or normals[j, 0] * nx + normals[j, 1] * ny + normals[j, 2] * nz < 0.0:
+        if body[j] != body[i] or np.isnan(kappa[j]) or normals[j, 0] * nx + normals[j, 1] * ny + normals[j, 2] * nz < 0.0:
             continue
         ox, oy, oz, r = pair_offset(pos, i, j, period)
         if height + ox * wx + oy * wy + oz * wz > CAP_LIFT * l0:
@@ -309,8 +314,8 @@ def _cap_circle(pos, period, i, surface_index, normals, kappa, wx, wy, wz, heigh
 
 
 @njit(cache=True, parallel=True)
-def claimed_contact_line_forces(pos, period, claim_wall, claim_face, claims, faces, face_depth, surface_index, normals,
-                                kappa, l0, sigma, adhesion_tension):
+def claimed_contact_line_forces(pos, period, claim_wall, claim_face, claims, faces, face_depth, surface_index, body,
+                                normals, kappa, l0, sigma, adhesion_tension):
     """Force per unit length of contact line (N/m, along the wall, out from the liquid) at the sites of a plate
     (:func:`contact_line_claims`), times each site's claims, zero elsewhere, and the cosine of the angle measured
     there by :func:`_cap_circle` (NaN where it is not a site or the fit fails)."""
@@ -324,8 +329,8 @@ def claimed_contact_line_forces(pos, period, claim_wall, claim_face, claims, fac
         wx, wy, wz = faces[j, f, 0], faces[j, f, 1], faces[j, f, 2]
         ox, oy, oz, _ = pair_offset(pos, i, j, period)      # from i to the wall particle
         height = -(ox * wx + oy * wy + oz * wz) - face_depth[j, f]
-        c, ex, ey, ez, fitted = _cap_circle(pos, period, i, surface_index, normals, kappa, wx, wy, wz, height, l0,
-                                            dim)
+        c, ex, ey, ez, fitted = _cap_circle(pos, period, i, surface_index, body, normals, kappa, wx, wy, wz, height,
+                                            l0, dim)
         if not fitted:
             continue
         magnitude = (adhesion_tension - sigma * c) * claims[i]

@@ -10,9 +10,11 @@ import math
 
 import numpy as np
 
+from engine.kernels.clusters import cluster_sizes, label_clusters
 from engine.particles import FLUID, INFLOW, WALL
 from engine.spec.cases import wall_layers
-from engine.terms.contact_line import (EDGE_REACH, SPREAD, WET_REACH, claimed_contact_line_forces,
+from engine.terms.contact_line import (BODY_LINK, EDGE_REACH, LEAST_BODY, SPREAD, WET_REACH,
+                                      claimed_contact_line_forces,
                                       contact_line_claims, contact_line_edge, contact_line_forces, dry_faces,
                                       dry_plate, spread_line_force, without_site_nearby)
 from engine.terms.interfacial_tension import potential_acceleration
@@ -109,9 +111,14 @@ class SurfaceForces:
         p, nl = sim.particles, neighbours
         faces, face_depth, face_dry, _ = contact
         surface = sim.surface & sim.is_fluid
-        claim_wall, claim_face, claims = contact_line_claims(p.position, nl.period, nl.start, nl.index, sim.is_fluid,
+        body = label_clusters(p.position, nl.period, *nl.within(BODY_LINK * self.l0), sim.is_fluid,
+                              BODY_LINK * self.l0)
+        # a fragment (a particle or a few flung off the line) has no cap to measure: it neither wets the plate nor
+        # holds a site, so the drop's own edge keeps its site beside it (docs/wettability.md, "Fragments")
+        in_body = cluster_sizes(body) >= LEAST_BODY
+        claim_wall, claim_face, claims = contact_line_claims(p.position, nl.period, nl.start, nl.index, in_body,
                                                              p.kind == WALL, faces, face_depth,
-                                                             self._standing_dry(sim, nl, face_dry), self.l0)
+                                                             self._standing_dry(sim, nl, face_dry, in_body), self.l0)
         normals = outward_normals(p.position, nl.period, *nl.within(self.re_normal), surface | (claim_wall >= 0),
                                   sim.in_equation, self.re_normal)
         kappa = surface_curvature(p.position, nl.period, nl.start, nl.index, surface, normals, self.curvature_radius,
@@ -119,19 +126,20 @@ class SurfaceForces:
         # the circle passes through the surface whose curvature is its own, not the contact line's (held_pressure)
         off_line = surface & ~self.contact_line_particles(sim, neighbours, face_dry)
         force, self.contact_cosine = claimed_contact_line_forces(p.position, nl.period, claim_wall, claim_face, claims,
-                                                                 faces, face_depth, np.flatnonzero(off_line), normals,
-                                                                 kappa, self.l0, self.sigma, self.adhesion_tension)
+                                                                 faces, face_depth, np.flatnonzero(off_line), body,
+                                                                 normals, kappa, self.l0, self.sigma,
+                                                                 self.adhesion_tension)
         return force
 
-    def _standing_dry(self, sim, neighbours, face_dry):
-        """``face_dry`` with the plate's first wall layer dry where no liquid stands on it (:func:`dry_plate`): the
+    def _standing_dry(self, sim, neighbours, face_dry, liquid):
+        """``face_dry`` with the plate's first wall layer dry where no ``liquid`` stands on it (:func:`dry_plate`): the
         free-surface flag, a threshold on the number density, flips at the line from step to step, and the claim
         with it (docs/wettability.md, "One site per contact line")."""
         p = sim.particles
         first_layer = (p.kind == WALL) & (p.wall_depth < self.l0)
         dry = face_dry.copy()
         standing = dry_plate(p.position, neighbours.period, *neighbours.within((WET_REACH + 1.0) * self.l0),
-                             sim.is_fluid, first_layer, p.wall_normal, p.wall_depth, self.l0)
+                             liquid, first_layer, p.wall_normal, p.wall_depth, self.l0)
         dry[first_layer, 0] = standing[first_layer]
         return dry
 

@@ -84,3 +84,32 @@ def test_table_2_materials_give_26_degrees_with_one_site_per_line(run_case):
     process, summary, _ = run_case(CASES / "sessile_drop_2d.yaml", "wettability.contact_line_sites=one_per_line")
     assert process.returncode == 0, process.stderr
     assert abs(summary["metrics"]["contact_angle_deg"] - 26.1) <= 3.0
+
+
+def test_a_fragment_on_the_plate_does_not_take_the_drops_site():
+    """A liquid particle lying alone on the plate 1.8 l0 beyond the drop's edge (as one flung off the line does) is
+    no body with a cap: it neither wets the plate nor holds a site, and the drop's own edge keeps its site. Before,
+    the lone particle took the line's site and its force from a circle through the drop's surface, which flung it
+    along the plate, and the Table 2 drop's 2 atan(h/b) read 20.5 deg against its cap's 26.55."""
+    drop = load_case(CASES / "sessile_drop_2d.yaml", ["liquid.viscosity=0.05", "drop_radius=1e-3", "numerics.l0=1e-4",
+                                                      "plate_width=1e-2", "initial_angle=60",
+                                                      "wettability.contact_line_sites=one_per_line",
+                                                      *energies_for(60.0)])
+    sim = Simulation(drop, build_scene(drop))
+    p, l0 = sim.particles, drop.numerics.l0
+    for _ in range(2):
+        sim.begin_step()
+        sim.step(1e-6)
+    sites = np.flatnonzero(~np.isnan(sim.surface_forces.contact_cosine))
+    edge = sites[np.argmax(p.position[sites, 0])]
+    liquid = np.flatnonzero(sim.is_fluid)
+    lone = liquid[np.argmax(p.position[liquid, 1])]         # the top of the cap, moved onto the plate
+    p.position[lone] = [p.position[edge, 0] + 1.8 * l0, p.position[liquid, 1].min()]
+    p.velocity[lone] = 0.0
+    lone_id, edge_id = p.ids[lone], p.ids[edge]
+    for _ in range(2):
+        sim.begin_step()
+        sim.step(1e-6)
+    sites = np.flatnonzero(~np.isnan(sim.surface_forces.contact_cosine))
+    right = sites[p.position[sites, 0] > 0]
+    assert lone_id not in p.ids[sites] and list(p.ids[right]) == [edge_id]

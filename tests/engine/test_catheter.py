@@ -7,7 +7,8 @@ import numpy as np
 import pytest
 
 from engine.kernels.neighbours import NeighbourList
-from engine.observe.detachment import equivalent_diameter, label_clusters, tube_contact_angle_deg
+from engine.kernels.clusters import label_clusters
+from engine.observe.detachment import equivalent_diameter, tube_contact_angle_deg
 from engine.particles import FLUID, INFLOW, WALL
 from engine.scene import build_scene
 from engine.scene.catheter import tube_radii
@@ -143,7 +144,7 @@ def test_clusters_are_labelled_by_connection():
     nl = NeighbourList(2, [-L0, -L0], [25 * L0, L0], [0.0, 0.0], 3.0 * L0, 0.1 * L0)
     nl.build(pos)
     member = np.array([True, True, True, True, True, False])
-    labels = label_clusters(pos, nl.start, nl.index, member, 1.5 * L0)
+    labels = label_clusters(pos, nl.period, nl.start, nl.index, member, 1.5 * L0)
     assert labels[0] == labels[1] == labels[2] and labels[3] == labels[4] and labels[0] != labels[3]
     assert labels[5] == -1
     assert equivalent_diameter(math.pi / 6, 3) == pytest.approx(1.0)
