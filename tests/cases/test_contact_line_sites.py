@@ -79,11 +79,13 @@ def test_sessile_drop_2d_one_site_per_line_within_3_degrees_of_young(angle, run_
 
 
 def test_table_2_materials_give_26_degrees_with_one_site_per_line(run_case):
-    """The shipped Table 2 case as in test_drops.py with the option: measured 26.55 deg with one thread and 26.3
-    with two (Young 26.1); before the circle could reach 12 l0 on a flat cap, 34.6 deg."""
+    """The shipped Table 2 case as in test_drops.py with the option: measured 26.17 deg, 27.27 by 2 atan(h/b), with
+    one thread and with two (Young 26.1). Before the circle could reach 12 l0 on a flat cap, 34.6 deg; before
+    fragments were kept from the line's site, particles flung along the plate made 2 atan(h/b) read 20.5 deg."""
     process, summary, _ = run_case(CASES / "sessile_drop_2d.yaml", "wettability.contact_line_sites=one_per_line")
     assert process.returncode == 0, process.stderr
     assert abs(summary["metrics"]["contact_angle_deg"] - 26.1) <= 3.0
+    assert abs(summary["metrics"]["contact_angle_height_deg"] - 26.1) <= 3.0
 
 
 def test_a_fragment_on_the_plate_does_not_take_the_drops_site():
