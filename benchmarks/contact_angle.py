@@ -4,7 +4,8 @@ against angle error over resolution.
 Each angle is chosen through the energies only: gamma^l = 10.8 mN/m, gamma^sl = 10 mN/m and
 gamma^s = gamma^sl + gamma^l cos(theta_Y). The contact_angle models are given theta_Y itself. Models: the
 surface-pressure tension with the contact-line force (the default), and the pair potential with each wall model. The liquid has the
-density of water and mu = 0.05 Pa s, so that a 1 mm drop settles in a few tenths of a second.
+density of water and mu = 0.05 Pa s, so that a 1 mm drop settles in a few tenths of a second. The contact-line
+force's sites are the default edge particles, or one per contact line (wettability.contact_line_sites).
 
 Writes docs/benchmarks/contact_angle.json and docs/benchmarks/contact_angle.png.
 Usage: python benchmarks/contact_angle.py [--quick | --only MODEL ... [--resolution] | --paper-options]
@@ -29,6 +30,8 @@ GAMMA_L, GAMMA_SL = 10.8e-3, 10.0e-3
 MODELS = {
     "surface pressure + contact line, energies (default)": ("surface_pressure", {"model": "adhesion"}),
     "surface pressure + contact line, angle input": ("surface_pressure", {"model": "contact_angle"}),
+    "surface pressure + contact line, one site per line": ("surface_pressure", {"model": "adhesion",
+                                                                                "contact_line_sites": "one_per_line"}),
     "adhesion (Tier 1)": ("potential", {"model": "adhesion"}),
     "contact_angle (input)": ("potential", {"model": "contact_angle"}),
     "paper, recommended options": ("potential", {"model": "paper"}),
