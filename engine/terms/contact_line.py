@@ -238,7 +238,8 @@ def _cap_circle(pos, period, i, surface_index, body, normals, kappa, wx, wy, wz,
     distance = np.full(len(surface_index), np.inf)      # of the surface particles above the lift, the others inf
     for k in range(len(surface_index)):
         j = surface_index[k]
-        if body[j] != body[i] or np.isnan(kappa[j]) or normals[j, 0] * nx + normals[j, 1] * ny + normals[j, 2] * nz < 0.0:
+        if body[j] != body[i] or np.isnan(kappa[j]) or \
+                normals[j, 0] * nx + normals[j, 1] * ny + normals[j, 2] * nz < 0.0:
             continue
         ox, oy, oz, r = pair_offset(pos, i, j, period)
         if height + ox * wx + oy * wy + oz * wz > CAP_LIFT * l0:

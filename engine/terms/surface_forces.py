@@ -114,7 +114,8 @@ class SurfaceForces:
         body = label_clusters(p.position, nl.period, *nl.within(BODY_LINK * self.l0), sim.is_fluid,
                               BODY_LINK * self.l0)
         # a fragment (a particle or a few flung off the line) has no cap to measure: it neither wets the plate nor
-        # holds a site, so the drop's own edge keeps its site beside it (docs/wettability.md, "Fragments")
+        # holds a site, so the drop's own edge keeps its site beside it (docs/wettability.md, "The foot was a
+        # fragment")
         in_body = cluster_sizes(body) >= LEAST_BODY
         claim_wall, claim_face, claims = contact_line_claims(p.position, nl.period, nl.start, nl.index, in_body,
                                                              p.kind == WALL, faces, face_depth,
