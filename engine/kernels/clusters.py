@@ -6,6 +6,9 @@ from numba import njit
 
 from engine.kernels.neighbours import distance_squared
 
+LINK = 1.5      # l0: particles closer than this belong to one cluster (the lattice's diagonal neighbours are 1.41 l0
+                # apart; a neck thinner than that has broken)
+
 
 @njit(cache=True)
 def _find(parent, i):

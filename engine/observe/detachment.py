@@ -20,12 +20,11 @@ import math
 
 import numpy as np
 
-from engine.kernels.clusters import label_clusters
+from engine.kernels.clusters import LINK, label_clusters
 from engine.observe.references import harkins_brown_volume
 from engine.particles import FLUID
 from engine.simulate import Observer
 
-LINK = 1.5      # l0: particles closer than this belong to one cluster
 CONFIRM = 5     # steps a cluster must stay apart before it counts as detached
 
 

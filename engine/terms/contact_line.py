@@ -17,9 +17,9 @@ With the ``contact_angle`` wettability model the adhesion tension is sigma cos(t
 
 - Sites on a 2D plate with ``wettability.contact_line_sites = one_per_line``: each dry wall particle with a wet
   one of its surface beside it, the edge of the wetted wall, is claimed by the liquid particle nearest to its
-  point on the wall's surface (dry here: no liquid within WET_REACH l0 of that point, :func:`dry_plate`): one
+  point on the wall's surface (dry here: no liquid within WET_REACH l0 of that point, :func:`dry_faces`): one
   site per piece of contact line whatever the angle (under an overhang the liquid at the line stands higher than
-  the first layer). Only bodies of liquid (particles linked within BODY_LINK l0) of LEAST_BODY particles or more
+  the first layer). Only bodies of liquid (particles linked within clusters.LINK l0) of LEAST_BODY particles or more
   wet the plate and hold sites: a fragment flung off the line has no cap to measure. The angle there is the cap's:
   the circle (sphere) through the site's own body, with the
   mean fitted curvature of the surface particles within CAP_REACH l0 of the site and more than CAP_LIFT l0 above
@@ -63,7 +63,6 @@ CAP_REACH = 6.0       # a site's angle is fitted through the surface particles w
 CAP_LIFT = 1.5        # ... and more than this many l0 above its wall's surface (as the cap probe fits the cap)
 CAP_FAR = 12.0        # ... or, where fewer than dim + 1 are, through those within this many l0
 WET_REACH = 1.0       # a plate's wall particle is wet where liquid lies within this many l0 of its surface point
-BODY_LINK = 1.5       # liquid particles closer than this many l0 are one body (a drop, or a fragment of one)
 LEAST_BODY = 10       # a body of fewer particles is a fragment: it neither wets a plate nor holds a site
 GAUSS_NEWTON = 6      # iterations of the fit of the circle's centre
 
@@ -453,18 +452,26 @@ def spread_line_force(pos, period, start, index, force, is_fluid, density, l0, r
 
 
 @njit(cache=True, parallel=True)
-def dry_faces(pos, period, start, index, wetting, rows, faces, face_depth, l0):
+def dry_faces(pos, period, start, index, wetting, rows, faces, face_depth, l0, reach, from_surface):
     """For the wall particles in ``rows`` (others: False) and each of their faces, True where no liquid particle
-    within EDGE_REACH l0 lies in front of that face's surface: a thin wall, wet on one face and dry on the other,
-    or a tube's tip row, wet below and dry on the outer side. ``wetting[k, f]``: liquid particle k can wet face f
-    (liquid below a tube's tip lies in front of the plane of its outer wall, but not over it)."""
+    within ``reach`` (m) lies in front of that face's surface. ``wetting[k, f]``: liquid particle k can wet face f
+    (liquid below a tube's tip lies in front of the plane of its outer wall, but not over it).
+
+    - A thin wall, wet on one face and dry on the other, or a tube's tip row, wet below and dry on the outer side:
+      the reach is EDGE_REACH l0 from the wall particle's centre.
+    - A plate's first layer (``from_surface``): the reach is WET_REACH l0 from the particle's point on the wall's
+      surface, so the plate is wet where liquid stands on it. The edge of the wetted plate that
+      :func:`contact_line_claims` reads from these moves with the nearest liquid; the free-surface flag of the wall
+      particles, a threshold on their number density, flipped at the line from step to step and the claim with it
+      (a Table 2 drop's line jumped 2 l0 each step)."""
     n = pos.shape[0]
     dry = np.zeros((n, 2), dtype=np.bool_)
     for j in prange(n):
         if not rows[j]:
             continue
         for f in range(2):
-            if faces[j, f, 0] == 0.0 and faces[j, f, 1] == 0.0 and faces[j, f, 2] == 0.0:
+            wx, wy, wz = faces[j, f, 0], faces[j, f, 1], faces[j, f, 2]
+            if wx == 0.0 and wy == 0.0 and wz == 0.0:
                 continue
             wet = False
             for m in range(start[j], start[j + 1]):
@@ -472,40 +479,13 @@ def dry_faces(pos, period, start, index, wetting, rows, faces, face_depth, l0):
                 if not wetting[k, f]:
                     continue
                 ox, oy, oz, r = pair_offset(pos, j, k, period)     # from the wall particle to k
-                if r < EDGE_REACH * l0 and ox * faces[j, f, 0] + oy * faces[j, f, 1] + oz * faces[j, f, 2] - \
-                        face_depth[j, f] > -FRONT * l0:
+                if from_surface:        # ... and from its point on the wall's surface
+                    sx, sy, sz = ox - face_depth[j, f] * wx, oy - face_depth[j, f] * wy, oz - face_depth[j, f] * wz
+                    r = math.sqrt(sx * sx + sy * sy + sz * sz)
+                if r < reach and ox * wx + oy * wy + oz * wz - face_depth[j, f] > -FRONT * l0:
                     wet = True
                     break
             dry[j, f] = not wet
-    return dry
-
-
-@njit(cache=True, parallel=True)
-def dry_plate(pos, period, start, index, is_fluid, rows, normals, depth, l0):
-    """For the wall particles in ``rows`` (a plate's first layer; others: False), True where no liquid particle
-    lies within WET_REACH l0 of the particle's point on the wall's surface, in front of it: the plate is wet where
-    liquid stands on it. The edge of the wetted plate that :func:`contact_line_claims` reads from these moves with
-    the nearest liquid; the free-surface flag of the wall particles, a threshold on their number density, flipped
-    at the line from step to step and the claim with it (a Table 2 drop's line jumped 2 l0 each step)."""
-    n, dim = pos.shape
-    dry = np.zeros(n, dtype=np.bool_)
-    for j in prange(n):
-        if not rows[j]:
-            continue
-        wx, wy = normals[j, 0], normals[j, 1]
-        wz = normals[j, 2] if dim == 3 else 0.0
-        wet = False
-        for m in range(start[j], start[j + 1]):
-            k = index[m]
-            if not is_fluid[k]:
-                continue
-            ox, oy, oz, _ = pair_offset(pos, j, k, period)      # from the wall particle to k
-            # ... and from its point on the wall's surface
-            fx, fy, fz = ox - depth[j] * wx, oy - depth[j] * wy, oz - depth[j] * wz
-            if fx * wx + fy * wy + fz * wz > -FRONT * l0 and fx * fx + fy * fy + fz * fz < (WET_REACH * l0) ** 2:
-                wet = True
-                break
-        dry[j] = not wet
     return dry
 
 

@@ -10,13 +10,12 @@ import math
 
 import numpy as np
 
-from engine.kernels.clusters import cluster_sizes, label_clusters
+from engine.kernels.clusters import LINK, cluster_sizes, label_clusters
 from engine.particles import FLUID, INFLOW, WALL
 from engine.spec.cases import wall_layers
-from engine.terms.contact_line import (BODY_LINK, EDGE_REACH, LEAST_BODY, SPREAD, WET_REACH,
-                                      claimed_contact_line_forces,
+from engine.terms.contact_line import (EDGE_REACH, LEAST_BODY, SPREAD, WET_REACH, claimed_contact_line_forces,
                                       contact_line_claims, contact_line_edge, contact_line_forces, dry_faces,
-                                      dry_plate, spread_line_force, without_site_nearby)
+                                      spread_line_force, without_site_nearby)
 from engine.terms.interfacial_tension import potential_acceleration
 from engine.terms.surface_curvature import fill_unfitted, outward_normals, surface_curvature
 from engine.terms.wettability import flat_surface_sums, option_codes, paper_acceleration, pair_coefficients
@@ -111,15 +110,14 @@ class SurfaceForces:
         p, nl = sim.particles, neighbours
         faces, face_depth, face_dry, _ = contact
         surface = sim.surface & sim.is_fluid
-        body = label_clusters(p.position, nl.period, *nl.within(BODY_LINK * self.l0), sim.is_fluid,
-                              BODY_LINK * self.l0)
+        body = label_clusters(p.position, nl.period, *nl.within(LINK * self.l0), sim.is_fluid, LINK * self.l0)
         # a fragment (a particle or a few flung off the line) has no cap to measure: it neither wets the plate nor
         # holds a site, so the drop's own edge keeps its site beside it (docs/wettability.md, "The foot was a
         # fragment")
         in_body = cluster_sizes(body) >= LEAST_BODY
         claim_wall, claim_face, claims = contact_line_claims(p.position, nl.period, nl.start, nl.index, in_body,
                                                              p.kind == WALL, faces, face_depth,
-                                                             self._standing_dry(sim, nl, face_dry, in_body), self.l0)
+                                                             self._standing_dry(sim, nl, contact, in_body), self.l0)
         normals = outward_normals(p.position, nl.period, *nl.within(self.re_normal), surface | (claim_wall >= 0),
                                   sim.in_equation, self.re_normal)
         kappa = surface_curvature(p.position, nl.period, nl.start, nl.index, surface, normals, self.curvature_radius,
@@ -132,16 +130,18 @@ class SurfaceForces:
                                                                  self.adhesion_tension)
         return force
 
-    def _standing_dry(self, sim, neighbours, face_dry, liquid):
-        """``face_dry`` with the plate's first wall layer dry where no ``liquid`` stands on it (:func:`dry_plate`): the
-        free-surface flag, a threshold on the number density, flips at the line from step to step, and the claim
-        with it (docs/wettability.md, "One site per contact line")."""
+    def _standing_dry(self, sim, neighbours, contact, liquid):
+        """``face_dry`` of ``contact`` with the plate's first wall layer dry where no ``liquid`` stands on it
+        (:func:`dry_faces` from the wall's surface): the free-surface flag, a threshold on the number density, flips
+        at the line from step to step, and the claim with it (docs/wettability.md, "One site per contact line")."""
         p = sim.particles
+        faces, face_depth, face_dry, _ = contact
         first_layer = (p.kind == WALL) & (p.wall_depth < self.l0)
         dry = face_dry.copy()
-        standing = dry_plate(p.position, neighbours.period, *neighbours.within((WET_REACH + 1.0) * self.l0),
-                             liquid, first_layer, p.wall_normal, p.wall_depth, self.l0)
-        dry[first_layer, 0] = standing[first_layer]
+        standing = dry_faces(p.position, neighbours.period, *neighbours.within((WET_REACH + 1.0) * self.l0),
+                             np.repeat(liquid[:, None], 2, axis=1), first_layer, faces, face_depth, self.l0,
+                             WET_REACH * self.l0, True)
+        dry[first_layer, 0] = standing[first_layer, 0]
         return dry
 
     def _edge_line_force(self, sim, neighbours, contact):
@@ -204,7 +204,7 @@ class SurfaceForces:
             wetting, reaches = tube.contact_faces(p.position, p.wall_normal, sim.thin_wall, sim.is_fluid, faces, depth,
                                                   l0)
             thin = dry_faces(p.position, neighbours.period, neighbours.start, neighbours.index, wetting,
-                             sim.thin_wall, faces, depth, l0)
+                             sim.thin_wall, faces, depth, l0, EDGE_REACH * l0, False)
             dry[sim.thin_wall] = thin[sim.thin_wall]
         return faces, depth, dry, reaches
 
