@@ -5,7 +5,8 @@ Each angle is chosen through the energies only: gamma^l = 10.8 mN/m, gamma^sl = 
 gamma^s = gamma^sl + gamma^l cos(theta_Y). The contact_angle models are given theta_Y itself. Models: the
 surface-pressure tension with the contact-line force (the default), and the pair potential with each wall model. The liquid has the
 density of water and mu = 0.05 Pa s, so that a 1 mm drop settles in a few tenths of a second. The contact-line
-force's sites are the default edge particles, or one per contact line (wettability.contact_line_sites).
+force's sites are one per contact line (the default on a 2D plate), or the edge particles
+(wettability.contact_line_sites).
 
 Writes docs/benchmarks/contact_angle.json and docs/benchmarks/contact_angle.png.
 Usage: python benchmarks/contact_angle.py [--quick | --only MODEL ... [--resolution] | --paper-options]
@@ -28,10 +29,11 @@ GAMMA_L, GAMMA_SL = 10.8e-3, 10.0e-3
 # (tension model, wettability): the pair potential with each wall model, and the surface pressure (the default)
 # with the contact-line force whose wall pull comes from the energies or from the angle
 MODELS = {
-    "surface pressure + contact line, energies (default)": ("surface_pressure", {"model": "adhesion"}),
+    "surface pressure + contact line, energies (default: one site per line)": ("surface_pressure",
+                                                                               {"model": "adhesion"}),
     "surface pressure + contact line, angle input": ("surface_pressure", {"model": "contact_angle"}),
-    "surface pressure + contact line, one site per line": ("surface_pressure", {"model": "adhesion",
-                                                                                "contact_line_sites": "one_per_line"}),
+    "surface pressure + contact line, energies, edge particles": ("surface_pressure", {
+        "model": "adhesion", "contact_line_sites": "edge_particles"}),
     "adhesion (Tier 1)": ("potential", {"model": "adhesion"}),
     "contact_angle (input)": ("potential", {"model": "contact_angle"}),
     "paper, recommended options": ("potential", {"model": "paper"}),
@@ -49,7 +51,7 @@ for ambiguity, option, choice in PAPER_ALTERNATIVES:
     if option != "curvature_factor":
         MODELS[f"paper, curvature none, {ambiguity} {option}={choice}"] = (
             "potential", {"model": "paper", "paper": {"curvature_factor": "none", option: choice}})
-RESOLVED = "surface pressure + contact line, energies (default)"      # the model of the resolution series
+RESOLVED = "surface pressure + contact line, energies (default: one site per line)"   # the resolution series' model
 
 
 def case_for(angle, model, l0, end_time):
@@ -128,6 +130,7 @@ def main():
         result = json.loads(previous.read_text())
         result.setdefault("resolution_model", "adhesion (Tier 1)")     # files written before the surface pressure
         models = {name: MODELS[name] for name in args.only}
+        result["angles"] = {name: rows for name, rows in result["angles"].items() if name in MODELS}   # old labels
     with tempfile.TemporaryDirectory() as workdir:
         for name, model in models.items():
             rows = []

@@ -361,7 +361,7 @@ class SessileDropCase(DropCaseBase):
                 (self.numerics.dimension != 2 or self.tension_method() != "surface_pressure"):
             raise ValueError(f"wettability.contact_line_sites = 'one_per_line' needs numerics.dimension = 2 and "
                              f"tension_model = 'surface_pressure' (got dimension {self.numerics.dimension}, "
-                             f"{self.tension_method()!r}): use 'edge_particles'")
+                             f"{self.tension_method()!r}): use 'auto' (the default) or 'edge_particles'")
         angle = self.young_angle_deg() if self.wettability.model != "contact_angle" else self.wettability.contact_angle
         reach, start_height = self.numerics.largest_radius(self.tension_method()), self.cap_height(self.initial_angle)
         if start_height < reach:
@@ -475,7 +475,7 @@ class CatheterInjectionCase(CaseBase):
         surface_pressure_checks(self, self.ambient_model == "particles", "use ambient_model = 'reduced_gravity'")
         if self.wettability.contact_line_sites == "one_per_line":
             raise ValueError("wettability.contact_line_sites = 'one_per_line' is for a 2D plate, not a tube (its tip "
-                             "is an edge of the solid): use 'edge_particles'")
+                             "is an edge of the solid): use 'auto' (the default) or 'edge_particles'")
         return self
 
     def tension(self) -> float:

@@ -43,13 +43,14 @@ class Wettability(BaseModel):
     contact_angle: Optional[float] = quantity(None, unit="deg", description="Prescribed contact angle, for the "
                                               "contact_angle model only", ge=0.0, le=180.0)
     paper: PaperOptions = Field(default_factory=PaperOptions, description="Options of the paper model.")
-    contact_line_sites: Literal["edge_particles", "one_per_line"] = Field(
-        "edge_particles", description="Where the surface pressure's contact-line force acts on a 2D plate: "
+    contact_line_sites: Literal["auto", "edge_particles", "one_per_line"] = Field(
+        "auto", description="Where the surface pressure's contact-line force acts: one_per_line, the liquid nearest "
+        "to the edge of the wetted wall, its angle from the cap's circle near it, with dry walls out of the pressure "
+        "equation (2D plates only; the benchmark drop's five Young angles and the Table 2 drop within 3 deg); "
         "edge_particles, the liquid within 1.5 l0 of a dry wall particle, its angle from the plane of the surface "
-        "beside it (the default); one_per_line, the liquid nearest to the edge of the wetted wall, its angle from "
-        "the cap's circle near it, with dry walls out of the pressure equation (the benchmark drop's five Young "
-        "angles and the Table 2 drop within 3 deg, but the settled Table 2 drop has a burst of spurious speed; "
-        "docs/wettability.md). Tubes and 3D plates always use edge_particles.")
+        "beside it (tubes, 3D plates; in 2D it misses Young 120 and 150 deg by 4 and 3.1 deg); auto (the default), "
+        "one_per_line where it acts and edge_particles elsewhere (docs/wettability.md, \"One site per contact "
+        "line\").")
 
     @model_validator(mode="after")
     def _angle_only_where_used(self):

@@ -15,22 +15,22 @@ balance at the contact line: what the sessile-drop tests check with it is that t
 not that Young's law emerges from a molecular-like balance as with the pair potential (docs/wettability.md).
 With the ``contact_angle`` wettability model the adhesion tension is sigma cos(theta_input) instead.
 
-- Sites on a 2D plate with ``wettability.contact_line_sites = one_per_line``: each dry wall particle with a wet
-  one of its surface beside it, the edge of the wetted wall, is claimed by the liquid particle nearest to its
-  point on the wall's surface (dry here: no liquid within WET_REACH l0 of that point, :func:`dry_faces`): one
-  site per piece of contact line whatever the angle (under an overhang the liquid at the line stands higher than
-  the first layer). Only bodies of liquid (particles linked within clusters.LINK l0) of LEAST_BODY particles or more
-  wet the plate and hold sites: a fragment flung off the line has no cap to measure. The angle there is the cap's:
-  the circle (sphere) through the site's own body, with the
-  mean fitted curvature of the surface particles within CAP_REACH l0 of the site and more than CAP_LIFT l0 above
-  the wall (within CAP_FAR l0 where a flat cap has too few nearer), off the contact line, its centre fitted to
-  them, taken out half a spacing to the surface and met with the wall's surface plane, as the cap probe measures
-  the whole cap (docs/wettability.md, "One site per contact line").
-- Sites otherwise (the default, tubes and 3D plates): liquid particles less than one spacing above a wall's
-  surface, in front of it, with a dry wall particle (no liquid over it) of that same surface within 1.5 l0: the
-  edge of the wetted wall, under an overhang too. At
-  an edge of the solid (a tube's tip) the wall does not run on beside the liquid, so no site there pulls the
-  liquid round it: the contact line is free to take any angle at an edge, as Gibbs' criterion has it.
+- Sites on a 2D plate (``wettability.contact_line_sites`` ``auto``, the default, or ``one_per_line``): each dry wall
+  particle with a wet one of its surface beside it, the edge of the wetted wall, is claimed by the liquid particle
+  nearest to its point on the wall's surface (dry here: no liquid within WET_REACH l0 of that point,
+  :func:`dry_faces`): one site per piece of contact line whatever the angle (under an overhang the liquid at the
+  line stands higher than the first layer). Only bodies of liquid (particles linked within clusters.LINK l0) of
+  LEAST_BODY particles or more wet the plate and hold sites: a fragment flung off the line has no cap to measure.
+  The angle there is the cap's: the circle (sphere) through the site's own body, with the mean fitted curvature of
+  the surface particles within CAP_REACH l0 of the site and more than CAP_LIFT l0 above the wall (within CAP_FAR l0
+  where a flat cap has too few nearer), off the contact line, its centre fitted to them, taken out half a spacing to
+  the surface and met with the wall's surface plane, as the cap probe measures the whole cap (docs/wettability.md,
+  "One site per contact line").
+- Sites otherwise (tubes, 3D plates, and 2D plates with ``edge_particles``): liquid particles less than one spacing
+  above a wall's surface, in front of it, with a dry wall particle (no liquid over it) of that same surface within
+  1.5 l0: the edge of the wetted wall, under an overhang too. At an edge of the solid (a tube's tip) the wall does
+  not run on beside the liquid, so no site there pulls the liquid round it: the contact line is free to take any
+  angle at an edge, as Gibbs' criterion has it.
 - The angle at those sites: the plane fitted through the surface particles around it, bent by the curvature of the
   surface nearby (a quadric of its own would rest on two or three points at an edge), followed down to the wall's
   surface plane. The plane is fitted about the site's normal. An edge particle off the free surface (under an

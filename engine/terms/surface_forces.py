@@ -56,9 +56,10 @@ class SurfaceForces:
         self.uses_potential = bool(np.any(self.coefficients != 0.0))
         self.has_forces = self.uses_potential or self.paper is not None or self.adhesion_tension is not None
         self.contact_cosine = None      # cos(theta) at the contact-line sites of the last step (NaN elsewhere)
-        # one site per piece of line on a 2D plate, where the case asks for it (engine/terms/contact_line.py)
+        # one site per piece of line on a 2D plate, unless the case asks for the edge particles
+        # (engine/terms/contact_line.py)
         self.one_site_per_line = self.adhesion_tension is not None and d == 2 and scene.tube is None and \
-            wettability.contact_line_sites == "one_per_line"
+            wettability.contact_line_sites != "edge_particles"
         self.curvature_radius = numerics.radius("curvature")
         self.re_normal = numerics.radius("number_density")
 
@@ -88,12 +89,12 @@ class SurfaceForces:
 
     def contact_line_acceleration(self, sim, neighbours):
         """The unbalanced Young force on the contact line, shared out over the liquid at it
-        (engine/terms/contact_line.py); the sites and their angles are kept in ``contact_cosine``. By default the
-        sites are the edge particles within reach of a dry wall of their own surface and the angle that of the
-        surface beside them (:meth:`_edge_line_force`); with ``wettability.contact_line_sites = one_per_line`` on a
-        2D plate, the liquid nearest to the edge of the wetted wall and the cap's angle near it
-        (:meth:`_plate_line_force`; not at a tube, whose tip is an edge of the solid, nor on a 3D plate, where a
-        drop spreading to 60 deg flung liquid off the plate with it, docs/wettability.md)."""
+        (engine/terms/contact_line.py); the sites and their angles are kept in ``contact_cosine``. On a 2D plate the
+        site is the liquid nearest to the edge of the wetted wall and the angle the cap's near it
+        (:meth:`_plate_line_force`); elsewhere (a tube, whose tip is an edge of the solid; a 3D plate, where a drop
+        spreading to 60 deg flung liquid off the plate with it, docs/wettability.md; or where the case asks for
+        ``edge_particles``) the sites are the edge particles within reach of a dry wall of their own surface and
+        the angle that of the surface beside them (:meth:`_edge_line_force`)."""
         contact = self.contact_faces(sim, neighbours)
         if self.one_site_per_line:
             force = self._plate_line_force(sim, neighbours, contact)

@@ -1,6 +1,6 @@
-"""One site per contact line on a 2D plate, ``wettability.contact_line_sites = one_per_line`` (issue 3;
-engine/terms/contact_line.py; docs/wettability.md, "One site per contact line"). In a file of their own so that
-these long runs go to another test process than test_drops.py's.
+"""One site per contact line on a 2D plate, the default (``wettability.contact_line_sites`` ``auto``) there (issue 3;
+engine/terms/contact_line.py; docs/wettability.md, "One site per contact line"). The sessile-drop runs that
+measure it against Young are in test_drops.py.
 """
 import numpy as np
 import pytest
@@ -18,7 +18,7 @@ from tests.conftest import CASES
 def test_each_contact_line_has_one_site(start):
     """With one site per contact line, a cap started at 60, 120 or 150 deg has one site at each edge, the liquid
     particle nearest to the edge of the wetted plate (engine/terms/contact_line.py, contact_line_claims), also
-    under the overhang; the default edge particles give two to a line here (docs/wettability.md, "One site per
+    under the overhang; the edge particles (contact_line_sites = edge_particles) give two to a line here (docs/wettability.md, "One site per
     contact line")."""
     drop = load_case(CASES / "sessile_drop_2d.yaml", ["liquid.viscosity=0.05", "drop_radius=1e-3", "numerics.l0=1e-4",
                                                       "plate_width=1e-2", f"initial_angle={start}",
@@ -66,26 +66,18 @@ def test_one_site_per_line_is_refused_where_it_does_not_act(case, overrides):
         load_case(CASES / case, [*overrides, "wettability.contact_line_sites=one_per_line"])
 
 
-# 30.4 / 59.9 / 89.75 / 119.2 / 148.65 deg at output intervals 0.02 (these tests), 0.025 and 0.04 s, with one
-# thread and with two (docs/wettability.md, "One site per contact line")
-@pytest.mark.parametrize("angle", [30.0, 60.0, 90.0, 120.0, 150.0], ids=lambda a: f"young{a:g}")
-def test_sessile_drop_2d_one_site_per_line_within_3_degrees_of_young(angle, run_case):
-    process, summary, _ = run_case(CASES / "sessile_drop_2d.yaml", "liquid.viscosity=0.05", "liquid.density=1000",
-                                   "drop_radius=1e-3", "numerics.l0=1e-4", "plate_width=1e-2",
-                                   "numerics.end_time=0.4", "numerics.output_interval=0.02",
-                                   "wettability.contact_line_sites=one_per_line", *energies_for(angle))
-    assert process.returncode == 0, process.stderr
-    assert abs(summary["metrics"]["contact_angle_deg"] - angle) <= 3.0
-
-
-def test_table_2_materials_give_26_degrees_with_one_site_per_line(run_case):
-    """The shipped Table 2 case as in test_drops.py with the option: measured 26.17 deg, 27.27 by 2 atan(h/b), with
-    one thread and with two (Young 26.1). Before the circle could reach 12 l0 on a flat cap, 34.6 deg; before
-    fragments were kept from the line's site, particles flung along the plate made 2 atan(h/b) read 20.5 deg."""
-    process, summary, _ = run_case(CASES / "sessile_drop_2d.yaml", "wettability.contact_line_sites=one_per_line")
-    assert process.returncode == 0, process.stderr
-    assert abs(summary["metrics"]["contact_angle_deg"] - 26.1) <= 3.0
-    assert abs(summary["metrics"]["contact_angle_height_deg"] - 26.1) <= 3.0
+@pytest.mark.parametrize("case, overrides, one_per_line", [
+    ("sessile_drop_2d.yaml", [], True),
+    ("sessile_drop_2d.yaml", ["wettability.contact_line_sites=edge_particles"], False),
+    ("sessile_drop_3d.yaml", [], False),
+    ("sessile_drop_2d.yaml", ["tension_model=potential"], False)])
+def test_auto_sites_are_one_per_line_on_a_2d_plate_only(case, overrides, one_per_line):
+    """The default, auto, takes one site per line where that acts (a 2D plate with the surface pressure) and the
+    edge particles elsewhere; edge_particles asks for them on a 2D plate too."""
+    drop = load_case(CASES / case, overrides)
+    forces = Simulation(drop, build_scene(drop)).surface_forces
+    assert drop.wettability.contact_line_sites == ("edge_particles" if "edge" in " ".join(overrides) else "auto")
+    assert bool(forces is not None and forces.one_site_per_line) is one_per_line
 
 
 def test_a_fragment_on_the_plate_does_not_take_the_drops_site():

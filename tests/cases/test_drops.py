@@ -1,9 +1,7 @@
 """Drops with interfacial tension and wettability (issue 3; PHYSICS 3, 4 and 6).
 
-The "must show" bars are tests here (the 3D drops in test_drops_3d.py). Those that the engine does not meet yet
-are xfails that carry the measured figure (docs/wettability.md). Most are strict, so they turn red the day they
-start to pass and the mark must go; the chaotic sessile-angle runs are not, so that a pass by chance does not turn
-CI red.
+The "must show" bars are tests here (the 3D drops in test_drops_3d.py), each with its measured figure in a
+comment or docstring (docs/wettability.md).
 """
 import math
 
@@ -87,7 +85,8 @@ def test_the_contact_line_holds_the_pressure_of_the_surface_beside_it():
     its own fit is one-sided and turns with the wall (engine/terms/surface_forces.py, held_pressure). The half
     disc's corner particles would otherwise hold several times the drop's pressure."""
     drop = load_case(CASES / "sessile_drop_2d.yaml", ["liquid.viscosity=0.05", "drop_radius=1e-3", "numerics.l0=1e-4",
-                                                      "plate_width=1e-2", *energies_for(30.0)])
+                                                      "plate_width=1e-2", "wettability.contact_line_sites=edge_particles",
+                                                      *energies_for(30.0)])
     sim = Simulation(drop, build_scene(drop))
     for _ in range(3):
         sim.begin_step()
@@ -108,7 +107,8 @@ def test_a_spreading_drop_keeps_its_contact_line_particles(run_case):
     line and the run stopped at 0.113 s with particles leaving the domain."""
     process, summary, _ = run_case(CASES / "sessile_drop_2d.yaml", "liquid.viscosity=0.05", "liquid.density=1000",
                                    "drop_radius=1e-3", "numerics.l0=1e-4", "plate_width=1e-2",
-                                   "numerics.end_time=0.15", "numerics.output_interval=0.025", *energies_for(30.0))
+                                   "numerics.end_time=0.15", "numerics.output_interval=0.025",
+                                   "wettability.contact_line_sites=edge_particles", *energies_for(30.0))
     assert process.returncode == 0, process.stderr
     assert summary["metrics"]["spurious_speed_m_s"] < 0.01
 
@@ -151,20 +151,12 @@ def test_oscillation_period_2d_within_10_percent(droplet_2d):
     assert abs(m["oscillation_period_s"] - m["oscillation_period_analytic_s"]) <= 0.10 * m["oscillation_period_analytic_s"]
 
 
-# figures of the angles that miss the bar with the default surface pressure (measured 32.1, 62.6 and 90.5 deg at
-# 30, 60 and 90 deg; the pair potential gave 40.5, 76.6, 97.0, 121.8 deg and a failed run at 150 deg). At 120 and
-# 150 deg the figure depends on the run: 124.0 / 115.7 / 117.3 and 153.1 / 145.1 / 147.7 deg at output intervals
-# 0.02 / 0.025 / 0.04 s (docs/wettability.md)
-SESSILE_MEASURED = {120.0: "124.0 deg (120.6 deg from the height)", 150.0: "153.1 deg (144.3 deg from the height)"}
-
-
+# measured 30.4 / 59.9 / 89.75 / 119.2 / 148.65 deg at output intervals 0.02 (these tests), 0.025 and 0.04 s, with
+# one thread and with two: the default's one site per contact line. The edge particles (contact_line_sites =
+# edge_particles) give 32.1 / 62.6 / 90.5 / 124.0 / 153.1 deg, outside the bar at 120 and 150 deg; the pair
+# potential gave 40.5, 76.6, 97.0, 121.8 deg and a failed run at 150 deg (docs/wettability.md)
 @pytest.mark.parametrize("angle", [30.0, 60.0, 90.0, 120.0, 150.0], ids=lambda a: f"young{a:g}")
-def test_sessile_drop_2d_angle_within_3_degrees_of_young(angle, run_case, request):
-    # not strict: these drops are chaotic (a last-bit change in an energy moves the figures), so a pass by
-    # chance must not turn CI red
-    if angle in SESSILE_MEASURED:
-        request.applymarker(pytest.mark.xfail(strict=False, reason=f"measured: {SESSILE_MEASURED[angle]} at Young "
-                                              f"{angle:g} deg (docs/wettability.md)"))
+def test_sessile_drop_2d_angle_within_3_degrees_of_young(angle, run_case):
     process, summary, _ = run_case(CASES / "sessile_drop_2d.yaml", "liquid.viscosity=0.05", "liquid.density=1000",
                                    "drop_radius=1e-3", "numerics.l0=1e-4", "plate_width=1e-2",
                                    "numerics.end_time=0.4",
@@ -173,17 +165,20 @@ def test_sessile_drop_2d_angle_within_3_degrees_of_young(angle, run_case, reques
     assert abs(summary["metrics"]["contact_angle_deg"] - angle) <= 3.0
 
 
-def test_table_2_materials_give_26_degrees(run_case):
-    """The shipped Table 2 case (SCR780 on PTFE, R = 10 l0) spreads from the half disc for 12 s and settles at
-    Young's 26.1 deg within 3 deg, from the energies alone, at the case's own time step (measured 28.1 deg with
-    two threads; 27.9 and 27.86 with two and one before the contact line held the surface's pressure). Not at a
-    longer step: on that earlier build, at capillary factor c1 = 1 the same drop gave 27.4 deg with two threads
-    and failed at 0.64 s with one (a particle leaving the domain; docs/wettability.md)."""
+def test_table_2_materials_give_26_degrees_and_rest(run_case):
+    """The shipped Table 2 case (SCR780 on PTFE, R = 10 l0) spreads from the half disc for 16 s and settles at
+    Young's 26.1 deg within 3 deg by its cap and by 2 atan(h/b), from the energies alone (measured 26.02 and 27.15
+    deg with one thread; the edge particles gave 28.1 and 29.1 at 12 s). Over the last quarter it must rest: its
+    fastest particle below the bound stated for a sessile drop, 1e-4 m/s (a capillary number of 6.9e-3; measured
+    4.1e-5 m/s, single-step kicks of the outermost particle, which sits at the body's link distance; median 3.3e-7).
+    At 12 s the same drop read 6.4e-3 m/s: a surface particle's late rearrangement at 9.6 s (docs/wettability.md)."""
     process, summary, _ = run_case(CASES / "sessile_drop_2d.yaml")
     assert process.returncode == 0, process.stderr
     metrics = summary["metrics"]
     assert metrics["young_angle_deg"] == pytest.approx(26.08, abs=0.01)
     assert abs(metrics["contact_angle_deg"] - 26.1) <= 3.0
+    assert abs(metrics["contact_angle_height_deg"] - 26.1) <= 3.0
+    assert metrics["spurious_speed_m_s"] <= 1e-4
 
 
 def _right_angle_drop(run_case, placement):
