@@ -27,7 +27,8 @@ from engine.spec import validate_case  # noqa: E402
 
 GAMMA_L, GAMMA_SL = 10.8e-3, 10.0e-3
 # (tension model, wettability): the pair potential with each wall model, and the surface pressure (the default)
-# with the contact-line force whose wall pull comes from the energies or from the angle
+# with the contact-line force whose wall pull comes from the energies or from the angle, at one site per contact
+# line (the default sites on a 2D plate) or at the edge particles
 MODELS = {
     "surface pressure + contact line, energies (default: one site per line)": ("surface_pressure",
                                                                                {"model": "adhesion"}),
@@ -130,7 +131,8 @@ def main():
         result = json.loads(previous.read_text())
         result.setdefault("resolution_model", "adhesion (Tier 1)")     # files written before the surface pressure
         models = {name: MODELS[name] for name in args.only}
-        result["angles"] = {name: rows for name, rows in result["angles"].items() if name in MODELS}   # old labels
+        # drop the rows of models whose label is no longer in MODELS
+        result["angles"] = {name: rows for name, rows in result["angles"].items() if name in MODELS}
     with tempfile.TemporaryDirectory() as workdir:
         for name, model in models.items():
             rows = []

@@ -2,8 +2,8 @@
 # the three surface energies (Young's angle 26.1 deg is derived from them, never an input).
 # SCR780 (0.742 Pa s) spreads slowly from the half disc: its contact line creeps on until about 10 s, so the run
 # lasts 16 s and the spurious speed is read over the settled last quarter (R = 2 mm = 10 l0, as in the Young sweep
-# of docs/wettability.md; about 4-6 minutes on 2 cores). At l0 = 1e-4 m the drop spreads more slowly and is still
-# spreading after 8 s (docs/wettability.md, "Table 2, run to rest").
+# of docs/wettability.md; about 4-6 minutes on 2 cores). At l0 = 1e-4 m the drop spreads more slowly: with the
+# edge particles it was still spreading after 8 s (docs/wettability.md, "Table 2, run to rest").
 # Try other wettabilities with --set liquid.surface_energy=..., --set solid.surface_energy=... and
 # --set solid_liquid_energy=... (N/m).
 kind: sessile_drop

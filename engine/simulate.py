@@ -107,6 +107,8 @@ class Simulation:
         self.body = scene.body_acceleration
         self.surface_forces = SurfaceForces(case, scene) if case.has_tension else None
         self.surface_pressure = self.surface_forces is not None and self.surface_forces.surface_pressure
+        self.capillary_factor = numerics.time_step.capillary_factor(case.ambient_particles() is not None) \
+            if numerics.time_step.policy == "adaptive" else None
         self.clamp_negative = (numerics.pressure.negative or ("keep" if self.surface_pressure else "clamp")) == "clamp"
         # With a surface pressure (negative pressures kept) walls meet the liquid at a contact line: a wall particle
         # there would hold the suction of its own density deficit, and a dry one (on the free surface) its P = 0;
@@ -160,7 +162,7 @@ class Simulation:
         if self.numerics.viscosity.method == "explicit":
             limits["viscous"] = policy.viscous * self.l0 ** 2 / self.nu_max
         if self.surface_forces is not None:
-            limits["capillary"] = self.surface_forces.capillary_dt(policy.capillary, policy.viscous_capillary)
+            limits["capillary"] = self.surface_forces.capillary_dt(self.capillary_factor, policy.viscous_capillary)
         return limits
 
     def stable_dt(self):
@@ -171,7 +173,7 @@ class Simulation:
         dt = min(self.step_limits().values())
         if self.dt_previous is None:
             if self.surface_forces is not None:     # no viscous relief before the flow has started
-                dt = min(dt, self.surface_forces.capillary_dt(policy.capillary, 0.0))
+                dt = min(dt, self.surface_forces.capillary_dt(self.capillary_factor, 0.0))
             dt = min(dt, policy.initial) if policy.initial else dt
         else:
             dt = min(dt, policy.growth * self.dt_previous)

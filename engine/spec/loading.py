@@ -107,10 +107,15 @@ def validate_case(data: dict):
 
 def validate_stored_case(data: dict):
     """Validate a spec that an earlier run stored (a job's spec), as it ran then. Stored sessile_drop specs without
-    a ``tension_model`` key were written when the pair potential was that kind's only tension model; every spec
-    stored since carries the key."""
-    if isinstance(data, dict) and data.get("kind") == "sessile_drop" and "tension_model" not in data:
-        data = {**data, "tension_model": "potential"}
+    a ``tension_model`` key were written when the pair potential was that kind's only tension model, and those
+    without ``wettability.contact_line_sites`` when the edge particles were the only sites; every spec stored
+    since carries the keys (a stored spec holds every field, defaults too)."""
+    if isinstance(data, dict) and data.get("kind") == "sessile_drop":
+        if "tension_model" not in data:
+            data = {**data, "tension_model": "potential"}
+        wettability = data.get("wettability")
+        if isinstance(wettability, dict) and "contact_line_sites" not in wettability:
+            data = {**data, "wettability": {**wettability, "contact_line_sites": "edge_particles"}}
     return validate_case(data)
 
 

@@ -16,6 +16,9 @@ from engine.spec.fields import STRICT, quantity
 RADII = ("number_density", "gradient", "laplacian", "viscosity", "tension", "curvature")
 TENSION_RADII = ("tension", "curvature")
 DEFAULT_RADII = {2: (3.1, 2.1, 3.1, 2.1, 4.0, 3.1), 3: (2.1, 2.1, 3.1, 2.1, 3.1, 3.1)}
+# default capillary safety factors c1 from the stability map (docs/wettability.md, "Stability"): one liquid, and
+# a drop in an ambient liquid of particles
+CAPILLARY, TWO_LIQUID_CAPILLARY = 0.25, 0.125
 
 
 class AdaptiveTimeStep(BaseModel):
@@ -28,7 +31,9 @@ class AdaptiveTimeStep(BaseModel):
     c2 = ``viscous_capillary``; with c2 = 0 it is c1 dt_B. The default c1 = 0.25 is the largest factor at which
     every free-drop run of benchmarks/stability.py with the pair potential stayed stable (tension x0.1 to x10,
     disorder up to 0.2 l0; docs/wettability.md), the potential being what catheter drops use; with the
-    surface-pressure tension model (the drop kinds' default in vacuum) free drops stay stable up to c1 = 2. The first step of a scene with
+    surface-pressure tension model (the drop kinds' default in vacuum) free drops stay stable up to c1 = 2. A drop
+    in an ambient liquid of particles kept its volume within 1 % at viscosity ratios 1-1000 only at c1 = 0.125,
+    which is the default there. The first step of a scene with
     tension uses c2 = 0: before the flow has started there is no viscous relief (a 3D catheter start at
     c2 tau_mu blew apart)."""
     model_config = STRICT
@@ -37,8 +42,10 @@ class AdaptiveTimeStep(BaseModel):
     acceleration: float = quantity(0.25, unit="1", description="Safety factor on sqrt(l0/|a|max)", gt=0.0, le=1.0)
     viscous: float = quantity(0.125, unit="1", description="Safety factor on l0^2/nu, used with explicit viscosity",
                               gt=0.0, le=1.0)
-    capillary: float = quantity(0.25, unit="1", description="Safety factor c1 on Brackbill's capillary step "
-                                "sqrt(rho l0^3/(2 pi sigma))", gt=0.0, le=10.0)
+    capillary: Optional[float] = quantity(None, unit="1", description="Safety factor c1 on Brackbill's capillary "
+                                          "step sqrt(rho l0^3/(2 pi sigma)); default: 0.25, or 0.125 where an "
+                                          "ambient liquid fills the domain as particles (benchmarks/stability.py)",
+                                          gt=0.0, le=10.0)
     viscous_capillary: float = quantity(0.0, unit="1", description="Factor c2 on the viscous-capillary time "
                                         "mu l0/sigma (0: inertial limit only)", ge=0.0, le=100.0)
     growth: float = quantity(1.2, unit="1", description="Largest ratio of one step to the previous one",
@@ -48,6 +55,12 @@ class AdaptiveTimeStep(BaseModel):
     max: float = quantity(1.0e-2, unit="s", description="Largest step", gt=0.0, le=10.0)
     min: float = quantity(1.0e-9, unit="s", description="A step below this stops the run as unstable",
                           gt=0.0, le=1.0)
+
+    def capillary_factor(self, two_liquids: bool) -> float:
+        """c1: as given, or the stability map's default (0.125 with two liquids in particles, else 0.25)."""
+        if self.capillary is not None:
+            return self.capillary
+        return TWO_LIQUID_CAPILLARY if two_liquids else CAPILLARY
 
 
 class FixedTimeStep(BaseModel):

@@ -44,13 +44,14 @@ class Wettability(BaseModel):
                                               "contact_angle model only", ge=0.0, le=180.0)
     paper: PaperOptions = Field(default_factory=PaperOptions, description="Options of the paper model.")
     contact_line_sites: Literal["auto", "edge_particles", "one_per_line"] = Field(
-        "auto", description="Where the surface pressure's contact-line force acts: one_per_line, the liquid nearest "
-        "to the edge of the wetted wall, its angle from the cap's circle near it, with dry walls out of the pressure "
-        "equation (2D plates only; the benchmark drop's five Young angles and the Table 2 drop within 3 deg); "
-        "edge_particles, the liquid within 1.5 l0 of a dry wall particle, its angle from the plane of the surface "
-        "beside it (tubes, 3D plates; in 2D it misses Young 120 and 150 deg by 4 and 3.1 deg); auto (the default), "
-        "one_per_line where it acts and edge_particles elsewhere (docs/wettability.md, \"One site per contact "
-        "line\").")
+        "auto", description="Where the surface pressure's contact-line force acts. auto (the default): one_per_line "
+        "on a 2D plate with tension_model surface_pressure, edge_particles elsewhere. one_per_line: the liquid "
+        "nearest to the edge of the wetted wall, its angle from the cap's circle near it, with dry walls out of the "
+        "pressure equation (the benchmark drop's five Young angles and the Table 2 drop within 3 deg; refused "
+        "except on a 2D plate with the surface pressure). edge_particles: the liquid within 1.5 l0 of a dry wall "
+        "particle, its angle from the plane of the surface beside it (tubes and 3D plates; on a 2D plate it misses "
+        "Young 120 and 150 deg by 4.0 and 3.1 deg). docs/wettability.md, \"One site per contact line is the "
+        "default on 2D plates\".")
 
     @model_validator(mode="after")
     def _angle_only_where_used(self):

@@ -1,6 +1,7 @@
-"""One site per contact line on a 2D plate, the default (``wettability.contact_line_sites`` ``auto``) there (issue 3;
-engine/terms/contact_line.py; docs/wettability.md, "One site per contact line"). The sessile-drop runs that
-measure it against Young are in test_drops.py.
+"""One site per contact line on a 2D plate, the default there (``wettability.contact_line_sites: auto``; issue 3;
+engine/terms/contact_line.py; docs/wettability.md, "One site per contact line is the default on 2D plates"), and
+the shipped Table 2 drop it settles (in this file so that its long run goes to another test process than
+test_drops.py's five Young angles).
 """
 import numpy as np
 import pytest
@@ -11,15 +12,15 @@ from engine.simulate import Simulation
 from engine.spec import load_case
 from engine.spec.loading import SpecError
 from tests.cases.test_drops import energies_for
-from tests.conftest import CASES
+from tests.conftest import CASES, droplab, summary_of
 
 
 @pytest.mark.parametrize("start", [60.0, 120.0, 150.0])
 def test_each_contact_line_has_one_site(start):
     """With one site per contact line, a cap started at 60, 120 or 150 deg has one site at each edge, the liquid
     particle nearest to the edge of the wetted plate (engine/terms/contact_line.py, contact_line_claims), also
-    under the overhang; the edge particles (contact_line_sites = edge_particles) give two to a line here (docs/wettability.md, "One site per
-    contact line")."""
+    under the overhang; the edge particles (contact_line_sites = edge_particles) give two to a line here
+    (docs/wettability.md, "One site per contact line")."""
     drop = load_case(CASES / "sessile_drop_2d.yaml", ["liquid.viscosity=0.05", "drop_radius=1e-3", "numerics.l0=1e-4",
                                                       "plate_width=1e-2", f"initial_angle={start}",
                                                       "wettability.contact_line_sites=one_per_line",
@@ -66,18 +67,50 @@ def test_one_site_per_line_is_refused_where_it_does_not_act(case, overrides):
         load_case(CASES / case, [*overrides, "wettability.contact_line_sites=one_per_line"])
 
 
-@pytest.mark.parametrize("case, overrides, one_per_line", [
-    ("sessile_drop_2d.yaml", [], True),
-    ("sessile_drop_2d.yaml", ["wettability.contact_line_sites=edge_particles"], False),
-    ("sessile_drop_3d.yaml", [], False),
-    ("sessile_drop_2d.yaml", ["tension_model=potential"], False)])
-def test_auto_sites_are_one_per_line_on_a_2d_plate_only(case, overrides, one_per_line):
-    """The default, auto, takes one site per line where that acts (a 2D plate with the surface pressure) and the
-    edge particles elsewhere; edge_particles asks for them on a 2D plate too."""
+@pytest.mark.parametrize("case, overrides, sites, one_per_line", [
+    ("sessile_drop_2d.yaml", [], "auto", True),
+    ("sessile_drop_2d.yaml", ["wettability.contact_line_sites=edge_particles"], "edge_particles", False),
+    ("sessile_drop_3d.yaml", [], "auto", False),
+    ("sessile_drop_2d.yaml", ["tension_model=potential"], "auto", False),
+    ("catheter_planar_2d.yaml", ["tension_model=surface_pressure"], "auto", False)])
+def test_auto_sites_are_one_per_line_on_a_2d_plate_only(case, overrides, sites, one_per_line):
+    """The default, auto, takes one site per line where that acts (a 2D plate with the surface pressure), with the
+    dry walls out of the pressure equation, and the edge particles elsewhere (a 3D plate, the pair potential, a
+    tube); edge_particles asks for them on a 2D plate too."""
     drop = load_case(CASES / case, overrides)
-    forces = Simulation(drop, build_scene(drop)).surface_forces
-    assert drop.wettability.contact_line_sites == ("edge_particles" if "edge" in " ".join(overrides) else "auto")
-    assert bool(forces is not None and forces.one_site_per_line) is one_per_line
+    sim = Simulation(drop, build_scene(drop))
+    assert drop.wettability.contact_line_sites == sites
+    assert sim.surface_forces.one_site_per_line is one_per_line
+    assert sim.dry_walls_outside is one_per_line
+
+
+@pytest.fixture(scope="module")
+def table_2_drop(tmp_path_factory):
+    """The shipped Table 2 case (SCR780 on PTFE, R = 10 l0, 16 s from the half disc), run once for the tests that
+    read it."""
+    out = tmp_path_factory.mktemp("table_2") / "sessile_drop_2d.h5"
+    process = droplab("run", CASES / "sessile_drop_2d.yaml", "-o", out, "--json")
+    assert process.returncode == 0, process.stderr
+    return summary_of(process)["metrics"]
+
+
+def test_table_2_materials_give_26_degrees(table_2_drop):
+    """Young's 26.1 deg within 3 deg by the cap fit and by 2 atan(h/b), from the energies alone (measured 26.02 and
+    27.15 deg with one thread; the edge particles give 28.03 and 29.19). The drop is also checked for bursts: over
+    the last quarter its fastest particle stays below 1e-4 m/s (measured 4.1e-5; a 12 s run read a late
+    rearrangement at 9.6 s, 6.4e-3 m/s). That guard is not the bar of a drop at rest, the next test's."""
+    assert table_2_drop["young_angle_deg"] == pytest.approx(26.08, abs=0.01)
+    assert abs(table_2_drop["contact_angle_deg"] - 26.1) <= 3.0
+    assert abs(table_2_drop["contact_angle_height_deg"] - 26.1) <= 3.0
+    assert table_2_drop["spurious_speed_m_s"] <= 1e-4
+
+
+@pytest.mark.xfail(strict=True, reason="measured: capillary number 2.8e-3 (4.1e-5 m/s), single-step kicks of the "
+                                       "outermost particle, which sits at the body's link distance "
+                                       "(docs/wettability.md)")
+def test_the_settled_table_2_drop_meets_the_free_drops_bar_at_rest(table_2_drop):
+    """The bar of a drop at rest that the free drop meets (test_drops.py): a spurious capillary number of 1e-3."""
+    assert table_2_drop["spurious_capillary_number"] <= 1e-3
 
 
 def test_a_fragment_on_the_plate_does_not_take_the_drops_site():

@@ -80,12 +80,14 @@ def test_contact_line_force_pushes_towards_young_from_either_side(start):
     assert outward[30.0] > 0.0 > outward[150.0]
 
 
-def test_the_contact_line_holds_the_pressure_of_the_surface_beside_it():
+@pytest.mark.parametrize("sites", ["auto", "edge_particles"])
+def test_the_contact_line_holds_the_pressure_of_the_surface_beside_it(sites):
     """The surface pressure at a contact-line particle is sigma kappa with the curvature of the surface beside it:
     its own fit is one-sided and turns with the wall (engine/terms/surface_forces.py, held_pressure). The half
-    disc's corner particles would otherwise hold several times the drop's pressure."""
+    disc's corner particles would otherwise hold several times the drop's pressure. With either kind of site (the
+    edge particles are the sites of tubes and 3D plates)."""
     drop = load_case(CASES / "sessile_drop_2d.yaml", ["liquid.viscosity=0.05", "drop_radius=1e-3", "numerics.l0=1e-4",
-                                                      "plate_width=1e-2", "wettability.contact_line_sites=edge_particles",
+                                                      "plate_width=1e-2", f"wettability.contact_line_sites={sites}",
                                                       *energies_for(30.0)])
     sim = Simulation(drop, build_scene(drop))
     for _ in range(3):
@@ -101,14 +103,15 @@ def test_the_contact_line_holds_the_pressure_of_the_surface_beside_it():
         assert sim.held[near].min() - 1e-9 <= sim.held[i] <= sim.held[near].max() + 1e-9
 
 
-def test_a_spreading_drop_keeps_its_contact_line_particles(run_case):
+@pytest.mark.parametrize("sites", ["auto", "edge_particles"])
+def test_a_spreading_drop_keeps_its_contact_line_particles(sites, run_case):
     """A Young 30 deg drop spreading from the half disc, at an output interval that shifts its steps: before the
     contact line held the surface's pressure, the corner particles' own curvature flung liquid off the contact
-    line and the run stopped at 0.113 s with particles leaving the domain."""
+    line and the run stopped at 0.113 s with particles leaving the domain (edge particles, the only sites then)."""
     process, summary, _ = run_case(CASES / "sessile_drop_2d.yaml", "liquid.viscosity=0.05", "liquid.density=1000",
                                    "drop_radius=1e-3", "numerics.l0=1e-4", "plate_width=1e-2",
                                    "numerics.end_time=0.15", "numerics.output_interval=0.025",
-                                   "wettability.contact_line_sites=edge_particles", *energies_for(30.0))
+                                   f"wettability.contact_line_sites={sites}", *energies_for(30.0))
     assert process.returncode == 0, process.stderr
     assert summary["metrics"]["spurious_speed_m_s"] < 0.01
 
@@ -165,22 +168,6 @@ def test_sessile_drop_2d_angle_within_3_degrees_of_young(angle, run_case):
     assert abs(summary["metrics"]["contact_angle_deg"] - angle) <= 3.0
 
 
-def test_table_2_materials_give_26_degrees_and_rest(run_case):
-    """The shipped Table 2 case (SCR780 on PTFE, R = 10 l0) spreads from the half disc for 16 s and settles at
-    Young's 26.1 deg within 3 deg by its cap and by 2 atan(h/b), from the energies alone (measured 26.02 and 27.15
-    deg with one thread; the edge particles gave 28.1 and 29.1 at 12 s). Over the last quarter it must rest: its
-    fastest particle below the bound stated for a sessile drop, 1e-4 m/s (a capillary number of 6.9e-3; measured
-    4.1e-5 m/s, single-step kicks of the outermost particle, which sits at the body's link distance; median 3.3e-7).
-    At 12 s the same drop read 6.4e-3 m/s: a surface particle's late rearrangement at 9.6 s (docs/wettability.md)."""
-    process, summary, _ = run_case(CASES / "sessile_drop_2d.yaml")
-    assert process.returncode == 0, process.stderr
-    metrics = summary["metrics"]
-    assert metrics["young_angle_deg"] == pytest.approx(26.08, abs=0.01)
-    assert abs(metrics["contact_angle_deg"] - 26.1) <= 3.0
-    assert abs(metrics["contact_angle_height_deg"] - 26.1) <= 3.0
-    assert metrics["spurious_speed_m_s"] <= 1e-4
-
-
 def _right_angle_drop(run_case, placement):
     """The Young 90 deg drop of docs/wettability.md at a long step (c1 = 0.5), 0.1 s from a half disc."""
     process, summary, _ = run_case(CASES / "sessile_drop_2d.yaml", "tension_model=potential", "liquid.viscosity=0.05",
@@ -228,6 +215,18 @@ def test_capillary_factors_set_the_time_step():
     assert _running_dt("numerics.time_step.viscous_capillary=10") > _running_dt()
     # before the flow has started there is no viscous relief: the first step is the inertial limit
     assert _droplet("numerics.time_step.viscous_capillary=10").stable_dt() == pytest.approx(_droplet().stable_dt())
+
+
+def test_a_drop_in_an_ambient_liquid_takes_half_the_capillary_factor():
+    """In benchmarks/stability.py a drop in an ambient liquid of particles kept its volume within 1 % at viscosity
+    ratios 1-1000 only at c1 = 0.125 (docs/wettability.md, "Stability"): that is the default there, 0.25 elsewhere,
+    and a factor given in the case wins."""
+    two_liquids = ("ambient={name: ambient, density: 1000.0, viscosity: 1.0e-3, surface_energy: 0.0}",
+                   "interfacial_tension=0.0108", "box_size=3e-3", "numerics.pressure.negative=keep")
+    assert _running_dt() == pytest.approx(_running_dt("numerics.time_step.capillary=0.25"))
+    assert _running_dt(*two_liquids) == pytest.approx(_running_dt(*two_liquids, "numerics.time_step.capillary=0.125"))
+    assert _running_dt(*two_liquids, "numerics.time_step.capillary=0.25") == \
+        pytest.approx(2.0 * _running_dt(*two_liquids))
 
 
 def test_the_step_is_the_smallest_named_limit():

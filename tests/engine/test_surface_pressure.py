@@ -225,3 +225,12 @@ def test_a_stored_sessile_spec_runs_with_the_tension_model_it_was_stored_with():
     droplet = json.loads(load_case(CASES / "droplet_2d.yaml").model_dump_json())
     assert validate_stored_case(droplet).tension_method() == "surface_pressure"
 
+
+def test_a_stored_sessile_spec_keeps_the_contact_line_sites_it_ran_with():
+    """Sessile specs stored before wettability.contact_line_sites existed ran with the edge particles and stay so;
+    specs stored since carry the key, the default auto among them."""
+    stored = json.loads(load_case(CASES / "sessile_drop_2d.yaml").model_dump_json())
+    assert validate_stored_case(stored).wettability.contact_line_sites == "auto"
+    del stored["wettability"]["contact_line_sites"]
+    assert validate_stored_case(stored).wettability.contact_line_sites == "edge_particles"
+
