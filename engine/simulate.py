@@ -203,7 +203,8 @@ class Simulation:
         self.timers.lap("neighbours")
         self._good = (p.position.copy(), p.velocity.copy(), p.pressure.copy(), self.t, self.steps)
 
-    PER_PARTICLE = ("density", "viscosity", "is_fluid", "moves", "in_equation", "thin_wall", "n", "surface", "held")
+    PER_PARTICLE = ("density", "viscosity", "is_fluid", "moves", "in_equation", "thin_wall", "n", "surface", "held",
+                    "in_body")
 
     def _set_derived(self, added):
         """Recompute the per-particle arrays that follow from kind, phase and position, after ``added`` particles
@@ -225,6 +226,10 @@ class Simulation:
         self.surface = np.concatenate([self.surface[:kept], np.zeros(added, dtype=bool)]) if kept else \
             np.zeros(p.count, dtype=bool)
         self.held = np.concatenate([self.held[:kept], np.zeros(added)]) if kept else np.zeros(p.count)
+        # liquid in a body on a plate at the last step (engine/terms/contact_line.py, REJOIN); new particles count as
+        # members until their first step has judged them
+        self.in_body = np.concatenate([self.in_body[:kept], np.ones(added, dtype=bool)]) if kept else \
+            np.ones(p.count, dtype=bool)
 
     def add_particles(self, position, velocity, kind, phase):
         """Append particles (inflow); the neighbour list is rebuilt at the next step."""

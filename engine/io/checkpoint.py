@@ -37,6 +37,7 @@ def create(file, sim):
         g.create_dataset("neighbour_reference", shape=(0, sim.dimension), maxshape=(None, sim.dimension),
                          dtype="f8", chunks=True)
         g.create_dataset("surface", shape=(0,), maxshape=(None,), dtype="u1", chunks=True)
+        g.create_dataset("in_body", shape=(0,), maxshape=(None,), dtype="u1", chunks=True)
         g.create_dataset("scalars", shape=(len(SCALARS),), dtype="f8")
         g.create_dataset("counts", shape=(len(COUNTS),), dtype="i8")
         g.create_dataset("state", shape=(0,), maxshape=(None,), dtype="u1", chunks=True)
@@ -58,6 +59,10 @@ def write(file, sim, keep):
     g["neighbour_reference"][...] = reference
     g["surface"].resize(len(sim.surface), axis=0)       # the last step's free surface: the next step's forces read it
     g["surface"][...] = sim.surface
+    if "in_body" not in g:      # a file from before these flags were kept, resumed
+        g.create_dataset("in_body", shape=(0,), maxshape=(None,), dtype="u1", chunks=True)
+    g["in_body"].resize(len(sim.in_body), axis=0)       # the plate's bodies of the last step (contact_line.REJOIN)
+    g["in_body"][...] = sim.in_body
     values = {"dt_previous": np.nan if sim.dt_previous is None else sim.dt_previous,
               "settle_pending": float(sim.settle_pending)}
     g["scalars"][...] = [values[name] if name in values else getattr(sim, name) for name in SCALARS]
@@ -77,6 +82,7 @@ class Checkpoint:
     arrays: dict        # per-particle arrays by name
     neighbour_reference: np.ndarray     # (N, d) positions of the last neighbour build, or (0, d)
     surface: np.ndarray     # (N,) free-surface flags of the last step, or (0,) in files written before they were kept
+    in_body: np.ndarray     # (N,) liquid in a body on a plate at the last step, or (0,) in files written before
     scalars: dict       # SCALARS by name
     states: list        # one dict of attributes per kept object, in the order given to write()
     counts: dict        # COUNTS by name: the frames, points, health rows and events that precede it
@@ -96,12 +102,13 @@ def read(path):
             arrays = {name: g[name][...] for name in Particles.PER_PARTICLE}
             reference = g["neighbour_reference"][...]
             surface = g["surface"][...].astype(bool) if "surface" in g else np.zeros(0, dtype=bool)
+            in_body = g["in_body"][...].astype(bool) if "in_body" in g else np.zeros(0, dtype=bool)
             scalars = dict(zip(SCALARS, g["scalars"][...].tolist()))
             counts = dict(zip(COUNTS, g["counts"][...].tolist()))
             states = pickle.loads(g["state"][...].tobytes())
     except (OSError, KeyError, pickle.UnpicklingError, EOFError):
         return None
-    return Checkpoint(arrays, reference, surface, scalars, states, counts)
+    return Checkpoint(arrays, reference, surface, in_body, scalars, states, counts)
 
 
 def truncate(file, checkpoint):
@@ -135,6 +142,8 @@ def restore_simulation(sim, checkpoint):
     sim._set_derived(p.count)
     if len(checkpoint.surface) == p.count:
         sim.surface = checkpoint.surface.copy()
+    if len(checkpoint.in_body) == p.count:
+        sim.in_body = checkpoint.in_body.copy()
     reference = checkpoint.neighbour_reference
     if len(reference) == p.count:
         sim.neighbours.build(reference)     # the list the run had, from the positions it was built from

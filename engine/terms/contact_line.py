@@ -20,7 +20,8 @@ With the ``contact_angle`` wettability model the adhesion tension is sigma cos(t
   nearest to its point on the wall's surface (dry here: no liquid within WET_REACH l0 of that point,
   :func:`dry_faces`): one site per piece of contact line whatever the angle (under an overhang the liquid at the
   line stands higher than the first layer). Only bodies of liquid (particles linked within clusters.LINK l0) of
-  LEAST_BODY particles or more wet the plate and hold sites: a fragment flung off the line has no cap to measure.
+  LEAST_BODY particles or more wet the plate and hold sites: a fragment flung off the line has no cap to measure
+  (a fragment rejoins a body only within REJOIN l0 of it, so that membership does not flicker at the link).
   The angle there is the cap's: the circle (sphere) through the site's own body, with the mean fitted curvature of
   the surface particles within CAP_REACH l0 of the site and more than CAP_LIFT l0 above the wall (within CAP_FAR l0
   where a flat cap has too few nearer), off the contact line, its centre fitted to them, taken out half a spacing to
@@ -64,6 +65,10 @@ CAP_LIFT = 1.5        # ... and more than this many l0 above its wall's surface 
 CAP_FAR = 12.0        # ... or, where fewer than dim + 1 are, through those within this many l0
 WET_REACH = 1.0       # a plate's wall particle is wet where liquid lies within this many l0 of its surface point
 LEAST_BODY = 10       # a body of fewer particles is a fragment: it neither wets a plate nor holds a site
+REJOIN = 1.45         # l0: a particle that was not in a body last step joins one only this close to it (it leaves
+                      # beyond clusters.LINK): else a particle at the link distance flickers in and out, taking the
+                      # line's site for a step each time (docs/wettability.md, "One site per contact line is the
+                      # default on 2D plates")
 GAUSS_NEWTON = 6      # iterations of the fit of the circle's centre
 
 

@@ -13,7 +13,7 @@ import numpy as np
 from engine.kernels.clusters import LINK, cluster_sizes, label_clusters
 from engine.particles import FLUID, INFLOW, WALL
 from engine.spec.cases import wall_layers
-from engine.terms.contact_line import (EDGE_REACH, LEAST_BODY, SPREAD, WET_REACH, claimed_contact_line_forces,
+from engine.terms.contact_line import (EDGE_REACH, LEAST_BODY, REJOIN, SPREAD, WET_REACH, claimed_contact_line_forces,
                                       contact_line_claims, contact_line_edge, contact_line_forces, dry_faces,
                                       spread_line_force, without_site_nearby)
 from engine.terms.interfacial_tension import potential_acceleration
@@ -111,11 +111,15 @@ class SurfaceForces:
         p, nl = sim.particles, neighbours
         faces, face_depth, face_dry, _ = contact
         surface = sim.surface & sim.is_fluid
-        body = label_clusters(p.position, nl.period, *nl.within(LINK * self.l0), sim.is_fluid, LINK * self.l0)
+        pairs = nl.within(LINK * self.l0)
+        body = label_clusters(p.position, nl.period, *pairs, sim.is_fluid, LINK * self.l0)
         # a fragment (a particle or a few flung off the line) has no cap to measure: it neither wets the plate nor
         # holds a site, so the drop's own edge keeps its site beside it (docs/wettability.md, "The foot was a
-        # fragment")
-        in_body = cluster_sizes(body) >= LEAST_BODY
+        # fragment"); one that was a fragment last step joins a body only within REJOIN l0 of it (sim.in_body
+        # carries the membership from step to step)
+        close = label_clusters(p.position, nl.period, *pairs, sim.is_fluid, REJOIN * self.l0)
+        in_body = (cluster_sizes(body) >= LEAST_BODY) & (sim.in_body | (cluster_sizes(close) >= LEAST_BODY))
+        sim.in_body = in_body
         claim_wall, claim_face, claims = contact_line_claims(p.position, nl.period, nl.start, nl.index, in_body,
                                                              p.kind == WALL, faces, face_depth,
                                                              self._standing_dry(sim, nl, contact, in_body), self.l0)

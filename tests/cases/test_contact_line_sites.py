@@ -95,9 +95,9 @@ def table_2_drop(tmp_path_factory):
 
 
 def test_table_2_materials_give_26_degrees(table_2_drop):
-    """Young's 26.1 deg within 3 deg by the cap fit and by 2 atan(h/b), from the energies alone (measured 26.02 and
-    27.15 deg with one thread; the edge particles give 28.03 and 29.19). The drop is also checked for bursts: over
-    the last quarter its fastest particle stays below 1e-4 m/s (measured 4.1e-5; a 12 s run read a late
+    """Young's 26.1 deg within 3 deg by the cap fit and by 2 atan(h/b), from the energies alone (measured 26.17 and
+    26.63 deg with one thread; the edge particles give 28.03 and 29.19). The drop is also checked for bursts: over
+    the last quarter its fastest particle stays below 1e-4 m/s (measured 3.5e-6; a 12 s run read a late
     rearrangement at 9.6 s, 6.4e-3 m/s). That guard is not the bar of a drop at rest, the next test's."""
     assert table_2_drop["young_angle_deg"] == pytest.approx(26.08, abs=0.01)
     assert abs(table_2_drop["contact_angle_deg"] - 26.1) <= 3.0
@@ -105,11 +105,10 @@ def test_table_2_materials_give_26_degrees(table_2_drop):
     assert table_2_drop["spurious_speed_m_s"] <= 1e-4
 
 
-@pytest.mark.xfail(strict=True, reason="measured: capillary number 2.8e-3 (4.1e-5 m/s), single-step kicks of the "
-                                       "outermost particle, which sits at the body's link distance "
-                                       "(docs/wettability.md)")
 def test_the_settled_table_2_drop_meets_the_free_drops_bar_at_rest(table_2_drop):
-    """The bar of a drop at rest that the free drop meets (test_drops.py): a spurious capillary number of 1e-3."""
+    """The bar of a drop at rest that the free drop meets (test_drops.py): a spurious capillary number of 1e-3
+    (measured 2.4e-4, 3.5e-6 m/s). Before a fragment rejoined a body only within REJOIN l0, 2.8e-3: the outermost particle,
+    at the link distance from the drop, flickered in and out of it and took the line's site for one step each time."""
     assert table_2_drop["spurious_capillary_number"] <= 1e-3
 
 
