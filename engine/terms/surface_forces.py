@@ -117,8 +117,11 @@ class SurfaceForces:
         # holds a site, so the drop's own edge keeps its site beside it (docs/wettability.md, "The foot was a
         # fragment"); one that was a fragment last step joins a body only within REJOIN l0 of it (sim.in_body
         # carries the membership from step to step)
-        close = label_clusters(p.position, nl.period, *pairs, sim.is_fluid, REJOIN * self.l0)
-        in_body = (cluster_sizes(body) >= LEAST_BODY) & (sim.in_body | (cluster_sizes(close) >= LEAST_BODY))
+        in_body = cluster_sizes(body) >= LEAST_BODY
+        joining = in_body & ~sim.in_body
+        if joining.any():       # the closer labelling only where a fragment would join (most steps none does)
+            close = label_clusters(p.position, nl.period, *pairs, sim.is_fluid, REJOIN * self.l0)
+            in_body &= sim.in_body | (cluster_sizes(close) >= LEAST_BODY)
         sim.in_body = in_body
         claim_wall, claim_face, claims = contact_line_claims(p.position, nl.period, nl.start, nl.index, in_body,
                                                              p.kind == WALL, faces, face_depth,
